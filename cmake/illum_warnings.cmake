@@ -1,0 +1,12 @@
+# Warnings and sanitizer flags for the project's own targets (never imposed on consumers).
+function(illum_project_options target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
+  if(ILLUM_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=all)
+    if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+      target_compile_options(${target} PRIVATE -fsanitize=float-divide-by-zero)
+      target_link_options(${target} PRIVATE -fsanitize=float-divide-by-zero)
+    endif()
+  endif()
+endfunction()

@@ -1,0 +1,62 @@
+// Math policies: how the kernels raise to the specular power and normalise vectors.
+// exact_math is the reference; fast policies trade accuracy for speed (see fast_math.hpp).
+#pragma once
+
+#include <cmath>
+#include <concepts>
+#include <limits>
+
+#include "scalar.hpp"
+#include "vec.hpp"
+
+namespace illum {
+
+/// A math policy supplies the two transcendental operations of the equation.
+/// - `pow(x, n)`: x^n for x in [0, 1], n >= 0, with 0^0 = 1 (ARB_vertex_program LIT).
+/// - `rsqrt(x)`: 1/sqrt(x) for x > 0.
+/// - `renormalize`: whether interpolated normals are brought back to unit length.
+template <class M, class S = float>
+concept MathPolicy = requires(const M& m, S x) {
+    { m.pow(x, x) } -> std::convertible_to<S>;
+    { m.rsqrt(x) } -> std::convertible_to<S>;
+    { M::renormalize } -> std::convertible_to<bool>;
+};
+
+/// The reference: std::pow and 1/std::sqrt, correctly rounded to within libm's 1 ulp.
+struct exact_math {
+    static constexpr bool renormalize = true;
+    template <class S>
+    static S pow(S x, S n) noexcept {
+        using std::pow;
+        return pow(x, n);
+    }
+    template <class S>
+    static S rsqrt(S x) noexcept {
+        using std::sqrt;
+        return S(element_t<S>(1)) / sqrt(x);
+    }
+};
+
+/// v / |v|, or the zero vector when v is zero, NaN or infinite, so a degenerate normal or
+/// a light at the shaded point yields no directional light instead of NaN. Scale-safe: v is
+/// first scaled by an exact power of two when its largest component is tiny (denormal
+/// normals) or huge (a light 1e20 units away), so |v|^2 neither underflows nor overflows.
+template <class V, class Math>
+constexpr V safe_normalize(const V& v, const Math& math) noexcept {
+    using S = std::remove_cvref_t<decltype(v.x)>;
+    using E = element_t<S>;
+    constexpr bool is_float = sizeof(E) <= 4;
+    const E small_limit = is_float ? 0x1p-60f : 0x1p-400;
+    const E large_limit = is_float ? 0x1p60f : 0x1p400;
+    const E up = is_float ? 0x1p100f : 0x1p600;
+    const E down = is_float ? 0x1p-100f : 0x1p-600;
+    const S m = max(abs(v.x), max(abs(v.y), abs(v.z)));
+    const S scale = select(m < S(small_limit), S(up), select(S(large_limit) < m, S(down), S(E(1))));
+    const V w = scale * v;
+    const S len2 = dot3(w, w);
+    const auto ok = S(E(0)) < len2 && len2 < S(std::numeric_limits<E>::infinity());
+    const S inv = select(ok, math.rsqrt(select(ok, len2, S(E(1)))), S(E(0)));
+    return inv * w;
+}
+
+} // namespace illum

@@ -1,0 +1,142 @@
+// Overflow remedies of the seed (item 5) for intensities above the displayable maximum:
+// clamp, divide every pixel by the frame's peak, keep HDR, and adjust the material.
+#pragma once
+
+#include <concepts>
+#include <limits>
+#include <tuple>
+
+#include "color.hpp"
+#include "image.hpp"
+#include "illumination.hpp"
+#include "light.hpp"
+#include "material.hpp"
+
+namespace illum {
+
+/// An overflow policy maps each shaded colour as it is written (`map`) and may finish a
+/// frame with a pass over the whole image (`resolve`). Per-pixel policies have an empty
+/// resolve; frame policies an identity map.
+template <class P, class C>
+concept OverflowPolicy = Colour<C> && requires(const P& p, const C& c, image_view<C> view) {
+    { p.map(c) } -> std::same_as<C>;
+    p.resolve(view);
+};
+
+/// Clamp each lit channel to [0, maximum] (OpenGL's clamp to [0,1]; NaN becomes 0).
+struct clamp_overflow {
+    float maximum = 1;
+    template <Colour C>
+    constexpr C map(C c) const noexcept {
+        using T = typename C::value_type;
+        for (std::size_t i = 0; i < C::channels; ++i)
+            c[i] = c[i] > T(0) ? (c[i] < T(maximum) ? c[i] : T(maximum)) : T(0);
+        return c;
+    }
+    template <Colour C>
+    constexpr void resolve(image_view<C>) const noexcept {}
+};
+
+/// Keep HDR values as computed (for tone mapping or analysis downstream).
+struct keep_hdr {
+    template <Colour C>
+    constexpr C map(const C& c) const noexcept { return c; }
+    template <Colour C>
+    constexpr void resolve(image_view<C>) const noexcept {}
+};
+
+/// Divide every pixel's lit channels by the frame's peak I (the largest lit channel of any
+/// pixel), so the brightest pixel becomes `maximum`. By default only when the peak exceeds
+/// `maximum` (a frame that does not overflow is left alone); `always` normalises any frame
+/// with a positive peak. Non-finite or negative values are first mapped to 0.
+struct divide_by_peak {
+    float maximum = 1;
+    bool always = false;
+    template <Colour C>
+    constexpr C map(C c) const noexcept {
+        using T = typename C::value_type;
+        for (std::size_t i = 0; i < C::channels; ++i)
+            c[i] = (c[i] >= T(0) && c[i] <= std::numeric_limits<T>::max()) ? c[i] : T(0);
+        return c;
+    }
+    template <Colour C>
+    void resolve(image_view<C> view) const noexcept {
+        using T = typename C::value_type;
+        T top = 0;
+        view.for_each([&](const C& c) {
+            const T p = peak(c);
+            top = p > top ? p : top;
+        });
+        if (!(top > T(0)) || (!always && !(top > T(maximum)))) return;
+        const T scale = T(maximum) / top;
+        view.for_each([&](C& c) {
+            for (std::size_t i = 0; i < C::lit_channels; ++i) c[i] = c[i] * scale;
+        });
+    }
+};
+
+static_assert(OverflowPolicy<clamp_overflow, rgb_f> && OverflowPolicy<keep_hdr, rgba_f> &&
+              OverflowPolicy<divide_by_peak, spectrum<double, 8>>);
+
+namespace detail {
+template <class C>
+constexpr typename C::value_type max_attenuation(const attenuation& a) {
+    using T = typename C::value_type;
+    return a.constant > 0 ? T(1) / T(a.constant) : std::numeric_limits<T>::infinity();
+}
+
+template <class C, class L>
+void add_light_bound(C& bound, const L& l, const material<C>& m) {
+    using T = typename C::value_type;
+    if constexpr (!L::directional) {
+        bound += l.ambient * m.ambient();
+    } else {
+        T att = 1;
+        if constexpr (requires { l.falloff(); }) att = max_attenuation<C>(l.falloff());
+        bound += att * (l.ambient * m.ambient() + l.diffuse * m.diffuse() + l.specular * m.specular());
+    }
+}
+template <class C, class E>
+void add_element_bound(C& bound, const E& e, const material<C>& m) {
+    if constexpr (Light<E>)
+        add_light_bound(bound, e, m);
+    else
+        for (const auto& l : e) add_light_bound(bound, l, m);
+}
+} // namespace detail
+
+/// The largest I any point can receive from `lights` with material `m` (per lit channel):
+/// e + sum of ambient terms + sum_i max(att_i) (I_ai k_a + I_di k_d + I_si k_s), taking
+/// N.L, the specular power and spot factor at their maximum 1 and att at d = 0 (1/k0).
+template <Colour C, LightSet Lights>
+C max_intensity(const material<C>& m, const Lights& lights) {
+    C bound = m.emission();
+    if constexpr (detail::is_tuple<Lights>::value)
+        std::apply([&](const auto&... e) { (detail::add_element_bound(bound, e, m), ...); }, lights);
+    else
+        detail::add_element_bound(bound, lights, m);
+    return bound;
+}
+
+/// The seed's first remedy, "adjust the material": scales e, k_a, k_d and k_s by one factor
+/// so that max_intensity(result, lights) <= maximum on every lit channel. Returns `m`
+/// unchanged when it cannot overflow. Throws invalid_parameter when the bound is infinite
+/// (a positional light with k0 = 0 has no finite maximum).
+template <Colour C, LightSet Lights>
+material<C> adjust_material(const material<C>& m, const Lights& lights, typename C::value_type maximum = 1) {
+    using T = typename C::value_type;
+    const C bound = max_intensity(m, lights);
+    const T top = peak(bound);
+    detail::require(top <= std::numeric_limits<T>::max(), "adjust_material",
+                    "the light set has no finite maximum intensity (a positional light with k0 = 0)");
+    if (!(top > maximum)) return m;
+    const T s = maximum / top;
+    auto scaled = [&](C c) {
+        for (std::size_t i = 0; i < C::lit_channels; ++i) c[i] = c[i] * s;
+        return c;
+    };
+    return material<C>(scaled(m.ambient()), scaled(m.diffuse()), scaled(m.specular()), m.shininess(),
+                       scaled(m.emission()));
+}
+
+} // namespace illum

@@ -1,0 +1,83 @@
+// Reflection models: Lambert, Phong (R.V)^n, Blinn-Phong (N.H)^n and emission-only, and the
+// ReflectionModel concept a user-written model satisfies to plug into the equation.
+#pragma once
+
+#include <concepts>
+
+#include "math.hpp"
+#include "vec.hpp"
+
+namespace illum {
+
+/// A reflection model says which terms of the equation it has and, when it has a specular
+/// term, computes the bare power term from unit vectors N (normal), L (to the light) and V
+/// (to the viewer). The equation applies k_s, the light's I_s, att * spot and the facing
+/// rule f_i (no specular when N.L <= 0); a model only computes the angular factor.
+/// Declares which of the equation's terms the model has.
+template <class M>
+concept DeclaresReflectionTerms = requires {
+    { M::reflects_ambient } -> std::convertible_to<bool>;  // I_a k_a terms
+    { M::reflects_diffuse } -> std::convertible_to<bool>;  // k_d (N.L) terms
+    { M::reflects_specular } -> std::convertible_to<bool>; // k_s (...)^n terms
+};
+
+/// Computes the angular specular factor from N, L, V (unit), the shininess and a math policy.
+template <class M, class S>
+concept ProvidesSpecularTerm = requires(const M& m, const vec3<S>& v, S s, exact_math math) {
+    { m.specular_term(v, v, v, s, math) } -> std::convertible_to<S>;
+};
+
+/// A model that declares a specular term must provide specular_term().
+template <class M, class S>
+concept SpecularTermIfDeclared = !M::reflects_specular || ProvidesSpecularTerm<M, S>;
+
+template <class M, class S = float>
+concept ReflectionModel = DeclaresReflectionTerms<M> && SpecularTermIfDeclared<M, S>;
+
+/// Lambert (seed items 2-3): I = I_a k_a + I_p k_d (N.L), no specular, so no power is ever
+/// computed in a Lambert renderer.
+struct lambert {
+    static constexpr bool reflects_ambient = true;
+    static constexpr bool reflects_diffuse = true;
+    static constexpr bool reflects_specular = false;
+};
+
+/// Phong (1975, seed item 4): specular (R.V)^n with R = 2 (N.L) N - L, R.V clamped to 0.
+struct phong {
+    static constexpr bool reflects_ambient = true;
+    static constexpr bool reflects_diffuse = true;
+    static constexpr bool reflects_specular = true;
+
+    template <class V, class Math>
+    constexpr scalar_of<V> specular_term(const V& normal, const V& light_vector, const V& view_vector,
+                                         scalar_of<V> shininess, const Math& math) const noexcept {
+        const V reflected = reflect_about(light_vector, normal);
+        return math.pow(positive_part(dot3(reflected, view_vector)), shininess);
+    }
+};
+
+/// Blinn-Phong, what OpenGL's fixed function uses: (N.H)^n with H = normalize(L + V).
+struct blinn_phong {
+    static constexpr bool reflects_ambient = true;
+    static constexpr bool reflects_diffuse = true;
+    static constexpr bool reflects_specular = true;
+
+    template <class V, class Math>
+    constexpr scalar_of<V> specular_term(const V& normal, const V& light_vector, const V& view_vector,
+                                         scalar_of<V> shininess, const Math& math) const noexcept {
+        const V half_vector = safe_normalize(light_vector + view_vector, math);
+        return math.pow(positive_part(dot3(normal, half_vector)), shininess);
+    }
+};
+
+/// Emission only: I = e. No light is evaluated at all.
+struct emissive {
+    static constexpr bool reflects_ambient = false;
+    static constexpr bool reflects_diffuse = false;
+    static constexpr bool reflects_specular = false;
+};
+
+static_assert(ReflectionModel<lambert> && ReflectionModel<phong> && ReflectionModel<blinn_phong> &&
+              ReflectionModel<emissive> && ReflectionModel<blinn_phong, double>);
+
+} // namespace illum

@@ -1,0 +1,96 @@
+# Test suite: Catch2 unit tests (one file per public header), static concept checks,
+# compile-fail tests, header self-containment, and packaging/consumer tests.
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+include(${PROJECT_SOURCE_DIR}/cmake/illum_warnings.cmake)
+
+add_library(illum_catch_main STATIC catch_main.cpp)
+target_link_libraries(illum_catch_main PUBLIC Catch2::Catch2 illum::illum)
+illum_project_options(illum_catch_main)
+
+# illum_add_test(<name> [sources...] [LIBS libs...]): a Catch2 executable registered with ctest.
+function(illum_add_test name)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  set(sources ${ARG_UNPARSED_ARGUMENTS})
+  if(NOT sources)
+    set(sources ${name}.cpp)
+  endif()
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE illum_catch_main ${ARG_LIBS})
+  illum_project_options(${name})
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# ---- unit tests, mirroring include/illum/*.hpp
+illum_add_test(color_test)
+illum_add_test(material_test)
+illum_add_test(light_test)
+illum_add_test(reflection_test)
+illum_add_test(illumination_test)
+illum_add_test(overflow_test)
+illum_add_test(image_test)
+
+# ---- static concept checks (positive and negative static_asserts)
+add_library(illum_static_checks OBJECT static/concepts_test.cpp)
+target_link_libraries(illum_static_checks PRIVATE illum::illum)
+illum_project_options(illum_static_checks)
+
+# ---- tests that run the compiler directly
+get_target_property(ILLUM_GLM_INCLUDE glm::glm INTERFACE_INCLUDE_DIRECTORIES)
+if(NOT ILLUM_GLM_INCLUDE)
+  set(ILLUM_GLM_INCLUDE /usr/include)
+endif()
+set(ILLUM_COMPILE ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -I${PROJECT_SOURCE_DIR}/include)
+foreach(dir ${ILLUM_GLM_INCLUDE})
+  list(APPEND ILLUM_COMPILE -I${dir})
+endforeach()
+
+# Every public header compiles on its own: one generated translation unit per header.
+file(GLOB_RECURSE ILLUM_PUBLIC_HEADERS RELATIVE ${PROJECT_SOURCE_DIR}/include
+     ${PROJECT_SOURCE_DIR}/include/illum/*.hpp)
+foreach(header ${ILLUM_PUBLIC_HEADERS})
+  if(header MATCHES "/detail/")
+    continue()
+  endif()
+  string(MAKE_C_IDENTIFIER ${header} id)
+  set(tu ${CMAKE_CURRENT_BINARY_DIR}/headers/${id}.cpp)
+  file(WRITE ${tu}.in "#include <${header}>\n#include <${header}>\nint main() { return 0; }\n")
+  configure_file(${tu}.in ${tu} COPYONLY)
+  add_test(NAME header:${header} COMMAND ${ILLUM_COMPILE} -Wall -Wextra -Werror ${tu})
+  set_tests_properties(header:${header} PROPERTIES LABELS no_sanitize)
+endforeach()
+
+# Compile-fail tests: each file must fail to compile with a message naming the unmet
+# requirement, given as "// expect: <regex>" in the file.
+file(GLOB ILLUM_COMPILE_FAIL ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/*.cpp)
+foreach(file ${ILLUM_COMPILE_FAIL})
+  get_filename_component(stem ${file} NAME_WE)
+  file(STRINGS ${file} expect REGEX "^// expect: ")
+  string(REPLACE "// expect: " "" expect "${expect}")
+  add_test(NAME compile_fail:${stem} COMMAND ${ILLUM_COMPILE} ${file})
+  set_tests_properties(compile_fail:${stem} PROPERTIES PASS_REGULAR_EXPRESSION "${expect}")
+  # and it must really fail: the same file compiles when ILLUM_COMPILE_FAIL_CONTROL is set
+  add_test(NAME compile_fail_control:${stem} COMMAND ${ILLUM_COMPILE} -DILLUM_COMPILE_FAIL_CONTROL ${file})
+  set_tests_properties(compile_fail:${stem} compile_fail_control:${stem} PROPERTIES LABELS no_sanitize)
+endforeach()
+
+# "Drop the headers in": a program built with nothing but -I include and GLM.
+add_test(NAME consumer:drop_in
+  COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -I${PROJECT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/consumer/main.cpp
+          -o ${CMAKE_CURRENT_BINARY_DIR}/drop_in_consumer)
+
+# find_package(illum) against an installed copy, and add_subdirectory(illum).
+add_test(NAME consumer:find_package
+  COMMAND ${CMAKE_COMMAND} -DILLUM_SOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_fp
+          -DMODE=find_package -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+add_test(NAME consumer:add_subdirectory
+  COMMAND ${CMAKE_COMMAND} -DILLUM_SOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_as
+          -DMODE=add_subdirectory -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+set_tests_properties(consumer:drop_in consumer:find_package consumer:add_subdirectory PROPERTIES LABELS no_sanitize)
+
+# Each area of the library (rasterizer, mesh, GL facade, robustness, ...) registers its
+# tests in its own tests/<area>.cmake, using illum_add_test().
+file(GLOB ILLUM_TEST_AREAS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
+foreach(area ${ILLUM_TEST_AREAS})
+  include(${area})
+endforeach()
