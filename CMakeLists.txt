@@ -14,6 +14,7 @@ option(ILLUM_INSTALL "Generate the install target" ${ILLUM_MASTER_PROJECT})
 option(ILLUM_SANITIZE "Build tests with -fsanitize=address,undefined" OFF)
 option(ILLUM_WITH_MESA "Build the tests and benchmarks that use Mesa (OSMesa) as reference" ON)
 
+include(GNUInstallDirs)
 find_package(glm CONFIG REQUIRED)
 
 add_library(illum INTERFACE)
@@ -29,7 +30,6 @@ if(ILLUM_MASTER_PROJECT AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYP
 endif()
 
 if(ILLUM_INSTALL)
-  include(GNUInstallDirs)
   include(CMakePackageConfigHelpers)
   install(DIRECTORY include/illum DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(TARGETS illum EXPORT illumTargets)

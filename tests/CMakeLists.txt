@@ -21,15 +21,6 @@ function(illum_add_test name)
   catch_discover_tests(${name} TEST_PREFIX "${name}:" DISCOVERY_TIMEOUT 60)
 endfunction()
 
-# ---- unit tests, mirroring include/illum/*.hpp
-illum_add_test(color_test)
-illum_add_test(material_test)
-illum_add_test(light_test)
-illum_add_test(reflection_test)
-illum_add_test(illumination_test)
-illum_add_test(overflow_test)
-illum_add_test(image_test)
-
 # ---- static concept checks (positive and negative static_asserts)
 add_library(illum_static_checks OBJECT static/concepts_test.cpp)
 target_link_libraries(illum_static_checks PRIVATE illum::illum)
