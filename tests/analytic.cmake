@@ -1,0 +1,1 @@
+illum_add_test(analytic_test)
