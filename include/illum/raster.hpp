@@ -1,0 +1,553 @@
+// The triangle rasterizer: homogeneous clipping, GL viewport transform, fixed-point edge functions with a top-left fill rule, depth-test and interpolation policies.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <concepts>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <type_traits>
+
+#include <glm/vec4.hpp>
+
+#include "color.hpp"
+#include "detail/raster_clip.hpp"
+#include "error.hpp"
+#include "image.hpp"
+#include "overflow.hpp"
+
+namespace illum {
+
+// ---------------------------------------------------------------- options
+
+/// Which faces are discarded before rasterization (glCullFace with GL_CULL_FACE enabled;
+/// `none` = culling disabled, `front_and_back` draws no triangle at all).
+enum class cull_mode { none, back, front, front_and_back };
+
+/// The orientation, in GL window coordinates (y up), of a front-facing triangle (glFrontFace).
+enum class winding { ccw, cw };
+
+/// Which edges own the pixel centres lying exactly on them. `top_left`: top and left edges,
+/// "top" and "left" in the target image's y-down sense (D3D / llvmpipe default).
+/// `bottom_left`: the same rule mirrored vertically (bottom and left edges).
+enum class edge_rule { top_left, bottom_left };
+
+/// glViewport + glDepthRange: the window rectangle [x, x + width) x [y, y + height) (window
+/// origin bottom-left, y up) and the depth range. Limits (checked by the draw functions):
+/// |x|, |y| <= 2^18, 0 <= width, height <= 2^18, depth_near and depth_far in [0, 1].
+struct viewport {
+    int x = 0, y = 0, width = 0, height = 0;
+    float depth_near = 0, depth_far = 1;
+};
+
+/// Rasterizer state. `subpixel_bits` in [1, 8]: vertices are snapped to 1 / 2^subpixel_bits
+/// of a pixel (llvmpipe uses 8).
+struct raster_options {
+    viewport view;
+    int subpixel_bits = 8;
+    cull_mode cull = cull_mode::none;
+    winding front_face = winding::ccw;
+    edge_rule rule = edge_rule::top_left;
+};
+
+/// Where a draw writes: colour image (row 0 = top) and an optional depth image of the same
+/// size (empty view: no depth test, no depth writes). Window row y is image row
+/// colour.height() - 1 - y. Targets are at most 2^20 pixels wide and high.
+template <Colour C>
+struct render_target {
+    image_view<C> colour;
+    image_view<float> depth;
+};
+
+/// A per-vertex value interpolated across a triangle: trivially copyable, default
+/// constructible, with V + V and V * float (affine combinations), e.g. a colour or a struct
+/// of glm::vec3 with those operators.
+template <class V>
+concept Varying = std::is_trivially_copyable_v<V> && std::default_initializable<V> &&
+                  requires(const V& a, const V& b, float s) {
+                      { a + b } -> std::convertible_to<V>;
+                      { a * s } -> std::convertible_to<V>;
+                  };
+
+/// A vertex as the rasterizer takes it: clip-space position (x, y, z, w) and its varying.
+template <class V>
+struct clip_vertex {
+    glm::vec4 position;
+    V varying;
+};
+
+/// What a program's setup() sees, once per original (unclipped) triangle.
+/// `vertices`: the triangle's varyings in submission order; `provoking`: the caller's slot
+/// 0..2; `front_facing`: from the sign of the window-space area and raster_options::front_face.
+template <class V>
+struct primitive {
+    const V* vertices[3];
+    int provoking;
+    bool front_facing;
+};
+
+/// A raster program: per-triangle setup (e.g. flat shading's one evaluation, two-sided
+/// material choice) and per-fragment colour from the interpolated varying.
+template <class P>
+concept RasterProgram = requires {
+    typename P::varying;
+    typename P::triangle_state;
+    typename P::colour_type;
+} && Varying<typename P::varying> && Colour<typename P::colour_type> &&
+    requires(const P& p, const primitive<typename P::varying>& prim, const typename P::triangle_state& state,
+             const typename P::varying& v) {
+        { p.setup(prim) } -> std::convertible_to<typename P::triangle_state>;
+        { p.fragment(state, v) } -> std::convertible_to<typename P::colour_type>;
+    };
+
+// ---------------------------------------------------------------- depth tests
+
+/// A depth comparison (glDepthFunc): `pass(incoming, stored)`; a passing fragment is drawn
+/// and its depth written.
+template <class D>
+concept DepthTest = requires(float incoming, float stored) {
+    { D::pass(incoming, stored) } -> std::convertible_to<bool>;
+};
+
+/// GL_NEVER
+struct depth_never { static constexpr bool pass(float, float) noexcept { return false; } };
+/// GL_LESS (OpenGL's default): incoming < stored
+struct depth_less { static constexpr bool pass(float incoming, float stored) noexcept { return incoming < stored; } };
+/// GL_EQUAL
+struct depth_equal { static constexpr bool pass(float incoming, float stored) noexcept { return incoming == stored; } };
+/// GL_LEQUAL
+struct depth_lequal { static constexpr bool pass(float incoming, float stored) noexcept { return incoming <= stored; } };
+/// GL_GREATER
+struct depth_greater { static constexpr bool pass(float incoming, float stored) noexcept { return incoming > stored; } };
+/// GL_NOTEQUAL
+struct depth_notequal { static constexpr bool pass(float incoming, float stored) noexcept { return incoming != stored; } };
+/// GL_GEQUAL
+struct depth_gequal { static constexpr bool pass(float incoming, float stored) noexcept { return incoming >= stored; } };
+/// GL_ALWAYS
+struct depth_always { static constexpr bool pass(float, float) noexcept { return true; } };
+
+// ---------------------------------------------------------------- interpolation
+
+/// How varyings are weighted at a pixel from its screen-space barycentrics b_i (b_i >= 0,
+/// sum 1) and the vertices' 1/w_i (scaled to (0, 1] per triangle; only ratios matter).
+/// `weights(b, inv_w)` returns the weights of the three vertices; at a vertex (b = e_i) both
+/// policies return exactly e_i.
+template <class I>
+concept Interpolation = requires(const std::array<float, 3>& b) {
+    { I::weights(b, b) } -> std::same_as<std::array<float, 3>>;
+};
+
+/// OpenGL's perspective-correct interpolation (GL 2.1 eq. 3.6):
+/// w_i = (b_i / w_i) / sum_j (b_j / w_j).
+struct perspective_correct {
+    template <class S>
+    static constexpr std::array<S, 3> weights(const std::array<S, 3>& b, const std::array<S, 3>& inv_w) noexcept {
+        const S t0 = b[0] * inv_w[0], t1 = b[1] * inv_w[1], t2 = b[2] * inv_w[2];
+        const S sum = t0 + t1 + t2; // > 0: some b_i >= 1/3 and inv_w_i >= 1e-30
+        return {t0 / sum, t1 / sum, t2 / sum};
+    }
+};
+
+/// Plain screen-space (affine) interpolation, the textbook's scanline formulas
+/// I_a = I1 + (I2 - I1)(y - y1)/(y2 - y1), ..., I_p = I_a + (I_b - I_a)(x - x_a)/(x_b - x_a).
+struct screen_linear {
+    template <class S>
+    static constexpr std::array<S, 3> weights(const std::array<S, 3>& b, const std::array<S, 3>&) noexcept {
+        return b;
+    }
+};
+
+static_assert(DepthTest<depth_less> && Interpolation<perspective_correct> && Interpolation<screen_linear>);
+
+// ---------------------------------------------------------------- internals
+
+namespace detail {
+
+inline constexpr int max_viewport_extent = 1 << 18;
+inline constexpr int max_target_extent = 1 << 20;
+/// Half-width of the x/y guard band, in pixels from the viewport centre: window coordinates
+/// stay within +-2^21.6 pixels, so 8-bit fixed point stays below 2^30 and every edge
+/// function product below 2^62.
+inline constexpr double guard_band_pixels = double(1 << 20);
+/// Smallest w kept by the w clip plane: 1/w stays finite in float.
+inline constexpr double min_clip_w = 1e-30;
+/// Smallest scaled 1/w used for perspective weights (keeps the weight sum positive).
+inline constexpr double min_scaled_inv_w = 1e-30;
+
+/// Everything derived from raster_options and the target once per draw call.
+struct raster_context {
+    float scale_x, offset_x, scale_y, offset_y, scale_z, offset_z; // NDC -> image space (y down)
+    float depth_min, depth_max;
+    double guard_x, guard_y; // |x_ndc| <= guard_x, |y_ndc| <= guard_y
+    int column_begin, column_end, row_begin, row_end; // scissor: viewport & target, image rows
+    int subpixel_bits;
+    cull_mode cull;
+    bool ccw_is_front;
+    bool top_rule; // top_left (true) or bottom_left (false)
+};
+
+inline void validate_options(const raster_options& o, int target_width, int target_height, const char* where) {
+    const viewport& v = o.view;
+    require(v.width >= 0 && v.height >= 0, where, "viewport width and height must be >= 0");
+    require(v.width <= max_viewport_extent && v.height <= max_viewport_extent, where,
+            "viewport width and height must be <= 2^18");
+    require(v.x >= -max_viewport_extent && v.x <= max_viewport_extent && v.y >= -max_viewport_extent &&
+                v.y <= max_viewport_extent,
+            where, "viewport x and y must be within [-2^18, 2^18]");
+    require(v.depth_near >= 0 && v.depth_near <= 1 && v.depth_far >= 0 && v.depth_far <= 1, where,
+            "depth_near and depth_far must be in [0, 1]");
+    require(o.subpixel_bits >= 1 && o.subpixel_bits <= 8, where, "subpixel_bits must be in [1, 8]");
+    require(target_width <= max_target_extent && target_height <= max_target_extent, where,
+            "render target width and height must be <= 2^20");
+}
+
+template <Colour C>
+void validate_target(const render_target<C>& t, const char* where) {
+    require(t.depth.empty() || (t.depth.width() == t.colour.width() && t.depth.height() == t.colour.height()),
+            where, "target depth view must be empty or the size of the colour view");
+}
+
+inline raster_context make_context(const raster_options& o, int target_width, int target_height) {
+    const viewport& v = o.view;
+    raster_context ctx{};
+    const float half_w = float(v.width) * 0.5f, half_h = float(v.height) * 0.5f;
+    // x_w = x_ndc * w/2 + (x + w/2);  y_image = H - y_w = y_ndc * (-h/2) + (H - (y + h/2))
+    ctx.scale_x = half_w;
+    ctx.offset_x = float(v.x) + half_w;
+    ctx.scale_y = -half_h;
+    ctx.offset_y = float(target_height) - (float(v.y) + half_h);
+    ctx.scale_z = (v.depth_far - v.depth_near) * 0.5f;
+    ctx.offset_z = (v.depth_near + v.depth_far) * 0.5f;
+    ctx.depth_min = v.depth_near < v.depth_far ? v.depth_near : v.depth_far;
+    ctx.depth_max = v.depth_near < v.depth_far ? v.depth_far : v.depth_near;
+    ctx.guard_x = guard_band_pixels / (v.width > 0 ? double(half_w) : 1.0);
+    ctx.guard_y = guard_band_pixels / (v.height > 0 ? double(half_h) : 1.0);
+    const auto clamp = [](int value, int lo, int hi) { return value < lo ? lo : (value > hi ? hi : value); };
+    ctx.column_begin = clamp(v.x, 0, target_width);
+    ctx.column_end = clamp(v.x + v.width, 0, target_width);
+    ctx.row_begin = clamp(target_height - (v.y + v.height), 0, target_height);
+    ctx.row_end = clamp(target_height - v.y, 0, target_height);
+    ctx.subpixel_bits = o.subpixel_bits;
+    ctx.cull = o.cull;
+    ctx.ccw_is_front = o.front_face == winding::ccw;
+    ctx.top_rule = o.rule == edge_rule::top_left;
+    return ctx;
+}
+
+/// A vertex after the viewport transform (image space, y down) with its depth and 1/w.
+struct window_vertex {
+    float x, y, z, inv_w;
+};
+
+/// A triangle snapped to fixed point, oriented so that its edge functions are >= 0 inside.
+struct fixed_triangle {
+    std::int64_t x[3], y[3];
+    std::int64_t twice_area; // > 0 after orientation
+    int slot[3];             // which input vertex each corner is
+    int column_begin, column_end, row_begin, row_end; // bounding box & scissor, half-open
+};
+
+/// llvmpipe's subpixel_snap: round(v * 2^bits), halves away from zero.
+inline std::int64_t snap(float v, int bits) noexcept {
+    const float scaled = v * float(1 << bits);
+    return scaled >= 0.0f ? std::int64_t(scaled + 0.5f) : std::int64_t(scaled - 0.5f);
+}
+
+/// Signed doubled area in image space (y down): > 0 is clockwise on screen, i.e. clockwise
+/// in GL window coordinates mirrored, so GL counter-clockwise gives < 0.
+inline std::int64_t fixed_cross(const std::int64_t* x, const std::int64_t* y) noexcept {
+    return (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
+}
+
+/// Snaps and orients a window-space triangle; returns false when it has zero area or covers
+/// no pixel centre of the scissor box. `cross` gets the signed doubled area before orienting.
+inline bool snap_triangle(const raster_context& ctx, const window_vertex* v, fixed_triangle& out,
+                          std::int64_t& cross) noexcept {
+    const int bits = ctx.subpixel_bits;
+    std::int64_t x[3], y[3];
+    for (int i = 0; i < 3; ++i) {
+        x[i] = snap(v[i].x - 0.5f, bits); // pixel centres land on integer multiples of 2^bits
+        y[i] = snap(v[i].y - 0.5f, bits);
+    }
+    cross = fixed_cross(x, y);
+    if (cross == 0) return false;
+    const int order[3] = {0, cross > 0 ? 1 : 2, cross > 0 ? 2 : 1};
+    std::int64_t xmin = x[0], xmax = x[0], ymin = y[0], ymax = y[0];
+    for (int i = 0; i < 3; ++i) {
+        out.x[i] = x[order[i]];
+        out.y[i] = y[order[i]];
+        out.slot[i] = order[i];
+        xmin = x[i] < xmin ? x[i] : xmin;
+        xmax = x[i] > xmax ? x[i] : xmax;
+        ymin = y[i] < ymin ? y[i] : ymin;
+        ymax = y[i] > ymax ? y[i] : ymax;
+    }
+    out.twice_area = cross > 0 ? cross : -cross;
+    const std::int64_t one = std::int64_t(1) << bits;
+    // pixel p is a candidate when p * 2^bits lies in [min, max]
+    const std::int64_t c0 = (xmin + one - 1) >> bits, c1 = (xmax >> bits) + 1;
+    const std::int64_t r0 = (ymin + one - 1) >> bits, r1 = (ymax >> bits) + 1;
+    out.column_begin = int(c0 > ctx.column_begin ? c0 : ctx.column_begin);
+    out.column_end = int(c1 < ctx.column_end ? c1 : ctx.column_end);
+    out.row_begin = int(r0 > ctx.row_begin ? r0 : ctx.row_begin);
+    out.row_end = int(r1 < ctx.row_end ? r1 : ctx.row_end);
+    return out.column_begin < out.column_end && out.row_begin < out.row_end;
+}
+
+/// Whether a triangle of the given facing survives culling.
+inline bool survives_cull(cull_mode cull, bool front_facing) noexcept {
+    switch (cull) {
+    case cull_mode::none: return true;
+    case cull_mode::back: return front_facing;
+    case cull_mode::front: return !front_facing;
+    case cull_mode::front_and_back: return false;
+    }
+    return false;
+}
+
+/// Facing of a triangle whose image-space doubled area is `cross` (< 0: GL counter-clockwise).
+inline bool is_front_facing(const raster_context& ctx, double cross) noexcept {
+    const bool ccw = cross < 0;
+    return ccw == ctx.ccw_is_front;
+}
+
+/// Fills one snapped triangle: the hot loop. Edge functions are exact 64-bit integers
+/// stepped per pixel; a centre on an edge is inside only when the rule owns that edge.
+template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Overflow>
+void fill_triangle(const Program& program, const typename Program::triangle_state& state, const raster_context& ctx,
+                   const fixed_triangle& tri, const window_vertex* win, const typename Program::varying* const* vars,
+                   const render_target<typename Program::colour_type>& target, const Overflow& overflow) {
+    using V = typename Program::varying;
+    const int bits = ctx.subpixel_bits;
+    // edge k is opposite corner k: from corner k+1 to corner k+2; its value weights corner k
+    std::int64_t step_x[3], step_y[3], bias[3], origin[3];
+    for (int k = 0; k < 3; ++k) {
+        const int i = (k + 1) % 3, j = (k + 2) % 3;
+        const std::int64_t dx = tri.x[j] - tri.x[i], dy = tri.y[j] - tri.y[i];
+        // E(P) = dx (P_y - y_i) - dy (P_x - x_i); increases towards the interior
+        step_x[k] = -dy;
+        step_y[k] = dx;
+        origin[k] = -dx * tri.y[i] + dy * tri.x[i];
+        // interior to the right (dy < 0) = left edge; horizontal edge with interior below
+        // (dx > 0) = top edge, interior above (dx < 0) = bottom edge
+        const bool owned = dy < 0 || (dy == 0 && (ctx.top_rule ? dx > 0 : dx < 0));
+        bias[k] = owned ? 0 : 1;
+    }
+    const float area = float(tri.twice_area);
+    const window_vertex& w0 = win[tri.slot[0]];
+    const window_vertex& w1 = win[tri.slot[1]];
+    const window_vertex& w2 = win[tri.slot[2]];
+    const V& v0 = *vars[tri.slot[0]];
+    const V& v1 = *vars[tri.slot[1]];
+    const V& v2 = *vars[tri.slot[2]];
+    // 1/w scaled so the largest is 1 (weights only depend on ratios)
+    double largest = w0.inv_w > w1.inv_w ? w0.inv_w : w1.inv_w;
+    largest = w2.inv_w > largest ? w2.inv_w : largest;
+    const auto scaled = [&](float inv_w) {
+        const double s = double(inv_w) / largest;
+        return float(s > min_scaled_inv_w ? s : min_scaled_inv_w);
+    };
+    const std::array<float, 3> inv_w{scaled(w0.inv_w), scaled(w1.inv_w), scaled(w2.inv_w)};
+    const float z0 = w0.z, z1 = w1.z, z2 = w2.z;
+    const float depth_min = ctx.depth_min, depth_max = ctx.depth_max;
+
+    for (int row = tri.row_begin; row < tri.row_end; ++row) {
+        const std::int64_t py = std::int64_t(row) << bits;
+        const std::int64_t px = std::int64_t(tri.column_begin) << bits;
+        std::int64_t e0 = origin[0] + step_x[0] * px + step_y[0] * py;
+        std::int64_t e1 = origin[1] + step_x[1] * px + step_y[1] * py;
+        std::int64_t e2 = origin[2] + step_x[2] * px + step_y[2] * py;
+        const std::int64_t sx0 = step_x[0] << bits, sx1 = step_x[1] << bits, sx2 = step_x[2] << bits;
+        typename Program::colour_type* colour_row = target.colour.row(row);
+        [[maybe_unused]] float* depth_row = nullptr;
+        if constexpr (HasDepth) depth_row = target.depth.row(row);
+        for (int column = tri.column_begin; column < tri.column_end; ++column, e0 += sx0, e1 += sx1, e2 += sx2) {
+            if (((e0 - bias[0]) | (e1 - bias[1]) | (e2 - bias[2])) < 0) continue;
+            const std::array<float, 3> b{float(e0) / area, float(e1) / area, float(e2) / area};
+            if constexpr (HasDepth) {
+                float z = b[0] * z0 + b[1] * z1 + b[2] * z2;
+                z = z < depth_min ? depth_min : (z > depth_max ? depth_max : z);
+                if (!Depth::pass(z, depth_row[column])) continue;
+                depth_row[column] = z;
+            }
+            const std::array<float, 3> w = Interp::weights(b, inv_w);
+            const V varying = v0 * w[0] + v1 * w[1] + v2 * w[2];
+            colour_row[column] = overflow.map(program.fragment(state, varying));
+        }
+    }
+}
+
+inline bool finite4(const glm::vec4& p) noexcept {
+    return is_finite(p.x) && is_finite(p.y) && is_finite(p.z) && is_finite(p.w);
+}
+
+/// Bit k set when p is outside view-volume plane k (x<-w, x>w, y<-w, y>w, z<-w, z>w).
+inline unsigned outcode(const glm::vec4& p) noexcept {
+    return unsigned(p.x < -p.w) | unsigned(p.x > p.w) << 1 | unsigned(p.y < -p.w) << 2 | unsigned(p.y > p.w) << 3 |
+           unsigned(p.z < -p.w) << 4 | unsigned(p.z > p.w) << 5;
+}
+
+/// The whole pipeline for one triangle: reject, clip if needed, transform, snap, cull,
+/// setup once, fill each piece.
+template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Overflow>
+void raster_one(const Program& program, const raster_context& ctx, const clip_vertex<typename Program::varying>& a,
+                const clip_vertex<typename Program::varying>& b, const clip_vertex<typename Program::varying>& c,
+                int provoking_slot, const render_target<typename Program::colour_type>& target,
+                const Overflow& overflow) {
+    using V = typename Program::varying;
+    if (!finite4(a.position) || !finite4(b.position) || !finite4(c.position)) return;
+    const unsigned code_a = outcode(a.position), code_b = outcode(b.position), code_c = outcode(c.position);
+    if (code_a & code_b & code_c) return; // entirely outside one plane
+    const glm::vec4* pos[3] = {&a.position, &b.position, &c.position};
+    const V* original[3] = {&a.varying, &b.varying, &c.varying};
+
+    bool simple = ((code_a | code_b | code_c) & 0x30u) == 0;
+    for (int i = 0; i < 3 && simple; ++i) {
+        const glm::vec4& p = *pos[i];
+        const double w = p.w;
+        simple = w >= min_clip_w && std::abs(double(p.x)) <= ctx.guard_x * w && std::abs(double(p.y)) <= ctx.guard_y * w;
+    }
+
+    if (simple) {
+        window_vertex win[3];
+        for (int i = 0; i < 3; ++i) {
+            const glm::vec4& p = *pos[i];
+            const float inv_w = 1.0f / p.w;
+            win[i] = {p.x * inv_w * ctx.scale_x + ctx.offset_x, p.y * inv_w * ctx.scale_y + ctx.offset_y,
+                      p.z * inv_w * ctx.scale_z + ctx.offset_z, inv_w};
+        }
+        fixed_triangle tri;
+        std::int64_t cross = 0;
+        if (!snap_triangle(ctx, win, tri, cross)) return;
+        const bool front = is_front_facing(ctx, double(cross));
+        if (!survives_cull(ctx.cull, front)) return;
+        const primitive<V> prim{{original[0], original[1], original[2]}, provoking_slot, front};
+        const typename Program::triangle_state state = program.setup(prim);
+        fill_triangle<Depth, Interp, HasDepth>(program, state, ctx, tri, win, original, target, overflow);
+        return;
+    }
+
+    // clipping path: near, far, w >= epsilon, then the guard band when still needed
+    clip_polygon_vertex<V> buffer[2][max_clip_vertices];
+    std::size_t n = 3;
+    for (int i = 0; i < 3; ++i)
+        buffer[0][i] = {{double(pos[i]->x), double(pos[i]->y), double(pos[i]->z), double(pos[i]->w)}, *original[i]};
+    int current = 0;
+    const auto clip = [&](const clip_plane& plane) {
+        n = clip_against(plane, buffer[current], n, buffer[1 - current]);
+        current = 1 - current;
+    };
+    clip({0, 0, 1, 1, 0});            // near: z + w >= 0
+    clip({0, 0, -1, 1, 0});           // far: w - z >= 0
+    clip({0, 0, 0, 1, -min_clip_w});  // w >= epsilon
+    bool outside_guard = false;
+    for (std::size_t i = 0; i < n; ++i) {
+        const clip_position& p = buffer[current][i].position;
+        outside_guard = outside_guard || std::abs(p.x) > ctx.guard_x * p.w || std::abs(p.y) > ctx.guard_y * p.w;
+    }
+    if (outside_guard) {
+        clip({-1, 0, 0, ctx.guard_x, 0});
+        clip({1, 0, 0, ctx.guard_x, 0});
+        clip({0, -1, 0, ctx.guard_y, 0});
+        clip({0, 1, 0, ctx.guard_y, 0});
+    }
+    if (n < 3) return;
+    const clip_polygon_vertex<V>* poly = buffer[current];
+    window_vertex win[max_clip_vertices];
+    for (std::size_t i = 0; i < n; ++i) {
+        const clip_position& p = poly[i].position;
+        const double inv_w = 1.0 / p.w;
+        win[i] = {float(p.x * inv_w) * ctx.scale_x + ctx.offset_x, float(p.y * inv_w) * ctx.scale_y + ctx.offset_y,
+                  float(p.z * inv_w) * ctx.scale_z + ctx.offset_z, float(inv_w)};
+    }
+    // fan (0, i, i + 1); facing from the total area of the snapped pieces
+    fixed_triangle pieces[max_clip_vertices];
+    bool keep[max_clip_vertices] = {};
+    std::int64_t crosses[max_clip_vertices] = {};
+    double total = 0;
+    for (std::size_t i = 1; i + 1 < n; ++i) {
+        const window_vertex corners[3] = {win[0], win[i], win[i + 1]};
+        keep[i] = snap_triangle(ctx, corners, pieces[i], crosses[i]);
+        total += double(crosses[i]);
+    }
+    if (total == 0) return;
+    const bool front = is_front_facing(ctx, total);
+    if (!survives_cull(ctx.cull, front)) return;
+    bool any = false;
+    for (std::size_t i = 1; i + 1 < n; ++i) {
+        keep[i] = keep[i] && ((crosses[i] > 0) == (total > 0)); // drop slivers flipped by snapping
+        any = any || keep[i];
+    }
+    if (!any) return;
+    const primitive<V> prim{{original[0], original[1], original[2]}, provoking_slot, front};
+    const typename Program::triangle_state state = program.setup(prim);
+    for (std::size_t i = 1; i + 1 < n; ++i) {
+        if (!keep[i]) continue;
+        const window_vertex corners[3] = {win[0], win[i], win[i + 1]};
+        const V* piece_vars[3] = {&poly[0].varying, &poly[i].varying, &poly[i + 1].varying};
+        fill_triangle<Depth, Interp, HasDepth>(program, state, ctx, pieces[i], corners, piece_vars, target, overflow);
+    }
+}
+
+} // namespace detail
+
+// ---------------------------------------------------------------- entry points
+
+/// Rasterizes one triangle (OpenGL semantics): clips against near/far (and w > 1e-30, and an
+/// x/y guard band only for vertices far outside), divides by w, applies the viewport, snaps
+/// to 1/2^subpixel_bits, culls by facing, calls `program.setup()` once, then for every
+/// covered pixel centre (top-left rule) inside viewport and target: interpolates z_w in
+/// screen space and, with a depth view, tests it with `Depth` (writes it on pass), weights
+/// the varyings with `Interp`, and stores `overflow.map(program.fragment(state, varying))`.
+/// Non-finite coordinates drop the triangle. Throws invalid_parameter for bad options,
+/// a depth view of the wrong size or provoking_slot outside 0..2.
+template <DepthTest Depth = depth_less, Interpolation Interp = perspective_correct, class Overflow = clamp_overflow,
+          RasterProgram Program>
+    requires OverflowPolicy<Overflow, typename Program::colour_type>
+void draw_triangle(const Program& program, const raster_options& options,
+                   const clip_vertex<typename Program::varying>& a, const clip_vertex<typename Program::varying>& b,
+                   const clip_vertex<typename Program::varying>& c, int provoking_slot,
+                   render_target<typename Program::colour_type> target, const Overflow& overflow = {}) {
+    detail::validate_options(options, target.colour.width(), target.colour.height(), "draw_triangle");
+    detail::validate_target(target, "draw_triangle");
+    detail::require(provoking_slot >= 0 && provoking_slot <= 2, "draw_triangle", "provoking_slot must be 0, 1 or 2");
+    if (target.colour.empty()) return;
+    const detail::raster_context ctx = detail::make_context(options, target.colour.width(), target.colour.height());
+    if (target.depth.empty())
+        detail::raster_one<Depth, Interp, false>(program, ctx, a, b, c, provoking_slot, target, overflow);
+    else
+        detail::raster_one<Depth, Interp, true>(program, ctx, a, b, c, provoking_slot, target, overflow);
+}
+
+/// Rasterizes indexed triangles: `indices` holds 3 entries per triangle into `vertices`,
+/// drawn in order with draw_triangle's semantics. Throws invalid_parameter when
+/// indices.size() is not a multiple of 3 or an index is out of range (checked before any
+/// pixel is written), and for what draw_triangle rejects.
+template <DepthTest Depth = depth_less, Interpolation Interp = perspective_correct, class Overflow = clamp_overflow,
+          RasterProgram Program>
+    requires OverflowPolicy<Overflow, typename Program::colour_type>
+void draw_triangles(const Program& program, const raster_options& options,
+                    std::span<const clip_vertex<typename Program::varying>> vertices,
+                    std::span<const std::uint32_t> indices, int provoking_slot,
+                    render_target<typename Program::colour_type> target, const Overflow& overflow = {}) {
+    detail::validate_options(options, target.colour.width(), target.colour.height(), "draw_triangles");
+    detail::validate_target(target, "draw_triangles");
+    detail::require(provoking_slot >= 0 && provoking_slot <= 2, "draw_triangles", "provoking_slot must be 0, 1 or 2");
+    detail::require(indices.size() % 3 == 0, "draw_triangles", "indices.size() must be a multiple of 3");
+    for (std::uint32_t i : indices)
+        detail::require(i < vertices.size(), "draw_triangles", "every index must be < vertices.size()");
+    if (target.colour.empty()) return;
+    const detail::raster_context ctx = detail::make_context(options, target.colour.width(), target.colour.height());
+    const auto run = [&]<bool HasDepth>() {
+        for (std::size_t t = 0; t + 2 < indices.size(); t += 3)
+            detail::raster_one<Depth, Interp, HasDepth>(program, ctx, vertices[indices[t]], vertices[indices[t + 1]],
+                                                        vertices[indices[t + 2]], provoking_slot, target, overflow);
+    };
+    if (target.depth.empty())
+        run.template operator()<false>();
+    else
+        run.template operator()<true>();
+}
+
+} // namespace illum
