@@ -1,0 +1,16 @@
+# The speed/accuracy peer: Mesa llvmpipe through OSMesa (peer_bench), illum's frames of the same
+# scenes (trade_bench), and the accuracy report tool (accuracy_report, prints JSON).
+# Link OSMesa ONLY: with libGL first on the link line every GL call goes to libGL's dispatch
+# (no current GLX context) and silently does nothing.
+if(ILLUM_WITH_MESA)
+  find_library(OSMESA_LIB OSMesa)
+endif()
+
+if(ILLUM_WITH_MESA AND OSMESA_LIB)
+  add_executable(peer_bench ${CMAKE_CURRENT_SOURCE_DIR}/peer_bench.cpp)
+  target_link_libraries(peer_bench PRIVATE illum::illum benchmark::benchmark ${OSMESA_LIB})
+  target_compile_definitions(peer_bench PRIVATE ILLUM_PEER_OSMESA)
+  illum_project_options(peer_bench)
+elseif(ILLUM_WITH_MESA)
+  message(STATUS "illum: libOSMesa not found, peer_bench not built")
+endif()

@@ -1,0 +1,462 @@
+// The speed/accuracy peer: one sphere scene (camera, material, lights, UV sphere mesh) shared by
+// the llvmpipe benchmarks, illum's frame benchmarks and the accuracy harness, plus (when
+// ILLUM_PEER_OSMESA is defined) a Mesa OSMesa/llvmpipe renderer of that scene.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <glm/glm.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <illum/color.hpp>
+#include <illum/error.hpp>
+#include <illum/image.hpp>
+#include <illum/light.hpp>
+#include <illum/material.hpp>
+#include <illum/mesh.hpp>
+
+namespace peer {
+
+// ---------------------------------------------------------------- the scene
+
+/// Which lights shine on the sphere: one directional light, one attenuated point light, or
+/// eight lights (four directional, four point) of different colours.
+enum class light_setup { dir1, point1, mix8 };
+
+inline const char* name(light_setup s) noexcept {
+    switch (s) {
+    case light_setup::dir1: return "dir1";
+    case light_setup::point1: return "point1";
+    case light_setup::mix8: return "mix8";
+    }
+    return "?";
+}
+
+/// One light in eye space, as GL's glLightfv receives it with an identity modelview:
+/// `position.w == 0` is a light at infinity in direction position.xyz (towards the light),
+/// `w == 1` a point light at position.xyz with attenuation 1 / (k0 + k1 d + k2 d^2).
+/// Its ambient part is zero; diffuse and specular both equal `intensity` (the seed's I_p).
+struct light_desc {
+    glm::vec4 position;
+    glm::vec3 intensity;
+    glm::vec3 attenuation{1, 0, 0}; // k0, k1, k2
+};
+
+/// The scene at a given scale: a sphere of radius `radius` centred at `centre` (eye space),
+/// seen through glm::perspective(fovy, W/H, near, far) from the eye-space origin looking down -z;
+/// GL's default scene ambient 0.2 (LIGHT_MODEL_AMBIENT) and an infinite viewer.
+/// Unit scene: radius 1 at (0, 0, -3), near 0.5, far 10. `scale` multiplies every length
+/// (radius, centre, light positions, near/far and the attenuation's distance terms are
+/// divided accordingly so the image does not change); `offset` moves the whole scene,
+/// eye included, by a world-space translation that the modelview matrix then removes.
+struct scene {
+    double fovy_degrees = 45;
+    double scale = 1;
+    glm::dvec3 offset{0};
+    double shininess = 32;
+    light_setup lights = light_setup::dir1;
+
+    double radius() const noexcept { return scale; }
+    glm::dvec3 centre() const noexcept { return glm::dvec3(0, 0, -3) * scale; }
+    double near_plane() const noexcept { return 0.5 * scale; }
+    double far_plane() const noexcept { return 10 * scale; }
+    double fovy_radians() const noexcept { return fovy_degrees * std::numbers::pi / 180; }
+
+    glm::vec3 ambient_k() const noexcept { return {0.20f, 0.15f, 0.10f}; }
+    glm::vec3 diffuse_k() const noexcept { return {0.70f, 0.45f, 0.25f}; }
+    glm::vec3 specular_k() const noexcept { return {0.50f, 0.50f, 0.50f}; }
+    glm::vec3 scene_ambient() const noexcept { return {0.2f, 0.2f, 0.2f}; }
+
+    /// Material as illum's material<rgb<T>>.
+    template <class T>
+    illum::material<illum::rgb<T>> material() const {
+        auto c = [](glm::vec3 v) { return illum::rgb<T>{{T(v.x), T(v.y), T(v.z)}}; };
+        return illum::material<illum::rgb<T>>(c(ambient_k()), c(diffuse_k()), c(specular_k()), T(shininess));
+    }
+
+    /// The lights in eye space (scaled with the scene).
+    std::vector<light_desc> light_list() const {
+        const float s = float(scale);
+        auto dir = [](glm::vec3 d, glm::vec3 i) { return light_desc{glm::vec4(glm::normalize(d), 0), i}; };
+        // attenuation 1 / (1 + 0.05 (d/s)^2): k2 scaled by 1/s^2 keeps the image scale-invariant
+        auto point = [&](glm::vec3 p, glm::vec3 i) {
+            return light_desc{glm::vec4(p * s, 1), i, glm::vec3(1, 0, 0.05f / (s * s))};
+        };
+        switch (lights) {
+        case light_setup::dir1: return {dir({1, 1, 1}, {1, 1, 1})};
+        case light_setup::point1: return {point({2, 2, 0}, {1.4f, 1.4f, 1.4f})};
+        case light_setup::mix8:
+            return {dir({1, 1, 1}, {0.35f, 0.35f, 0.35f}),     dir({-1, 0.5f, 0.6f}, {0.30f, 0.10f, 0.10f}),
+                    dir({0.2f, -1, 0.4f}, {0.10f, 0.30f, 0.10f}), dir({0, 0, 1}, {0.15f, 0.15f, 0.30f}),
+                    point({2, 2, 0}, {0.5f, 0.5f, 0.4f}),        point({-3, -1, -1}, {0.3f, 0.4f, 0.5f}),
+                    point({0, 3, -3}, {0.4f, 0.3f, 0.2f}),       point({1.5f, -2, -1.5f}, {0.3f, 0.3f, 0.3f})};
+        }
+        return {};
+    }
+
+    /// Object (unit sphere at the origin) to world: world = offset + centre + radius * object.
+    glm::dmat4 model() const noexcept {
+        return glm::scale(glm::translate(glm::dmat4(1), offset + centre()), glm::dvec3(radius()));
+    }
+    /// World to eye: the eye sits at `offset` looking down -z.
+    glm::dmat4 view() const noexcept { return glm::translate(glm::dmat4(1), -offset); }
+    glm::dmat4 model_view() const noexcept { return view() * model(); }
+    glm::dmat4 projection(int width, int height) const noexcept {
+        return glm::perspective(fovy_radians(), double(width) / double(height), near_plane(), far_plane());
+    }
+};
+
+/// illum's light set for a scene in scalar T: {scene ambient, directional lights, point lights}.
+template <class T>
+auto illum_lights(const scene& s) {
+    using C = illum::rgb<T>;
+    auto col = [](glm::vec3 v) { return C{{T(v.x), T(v.y), T(v.z)}}; };
+    std::vector<illum::directional_light<C>> directional;
+    std::vector<illum::point_light<C>> points;
+    for (const auto& l : s.light_list()) {
+        if (l.position.w == 0)
+            directional.emplace_back(glm::vec3(l.position), col(l.intensity));
+        else
+            points.emplace_back(glm::vec3(l.position), col(l.intensity),
+                                illum::attenuation(l.attenuation.x, l.attenuation.y, l.attenuation.z));
+    }
+    return std::tuple{illum::ambient_light<C>(col(s.scene_ambient())), std::move(directional), std::move(points)};
+}
+
+/// A UV sphere of unit radius about the origin: `stacks` bands of latitude, `slices` of
+/// longitude, counter-clockwise seen from outside, exact unit normals at the vertices (the
+/// seam column is duplicated). 2 * slices * (stacks - 1) triangles; stacks >= 2, slices >= 3.
+inline illum::mesh uv_sphere(int stacks, int slices) {
+    illum::detail::require(stacks >= 2 && slices >= 3, "peer::uv_sphere", "stacks must be >= 2 and slices >= 3");
+    illum::mesh m;
+    const double pi = std::numbers::pi;
+    for (int i = 0; i <= stacks; ++i) {
+        const double theta = pi * i / stacks; // from the +y pole
+        for (int j = 0; j <= slices; ++j) {
+            const double phi = 2 * pi * j / slices;
+            const glm::dvec3 n(std::sin(theta) * std::sin(phi), std::cos(theta), std::sin(theta) * std::cos(phi));
+            m.positions.emplace_back(n);
+            m.normals.emplace_back(n);
+        }
+    }
+    const auto at = [&](int i, int j) { return std::uint32_t(i * (slices + 1) + j); };
+    for (int i = 0; i < stacks; ++i)
+        for (int j = 0; j < slices; ++j) {
+            const auto a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
+            if (i != 0) m.indices.insert(m.indices.end(), {a, b, d});
+            if (i != stacks - 1) m.indices.insert(m.indices.end(), {d, b, c});
+        }
+    return m;
+}
+
+/// The tessellation levels the benchmarks and the accuracy harness use, by name.
+struct tessellation {
+    const char* name;
+    int stacks, slices;
+};
+inline constexpr tessellation tess_2k{"uv2k", 32, 32};     // 1984 triangles
+inline constexpr tessellation tess_20k{"uv20k", 100, 100}; // 19 800 triangles
+inline constexpr tessellation tess_200k{"uv200k", 317, 316}; // 199 712 triangles
+
+/// Pixels of the frame covered by the true sphere (a disc of angular radius asin(r/d)).
+inline double covered_fraction_estimate(const scene& s, int width, int height) {
+    const double d = glm::length(s.centre());
+    const double t = std::tan(std::asin(s.radius() / d)) / std::tan(s.fovy_radians() / 2) * height / 2;
+    return std::numbers::pi * t * t / (double(width) * height);
+}
+
+} // namespace peer
+
+#if defined(ILLUM_PEER_OSMESA)
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/osmesa.h>
+#include <GL/gl.h>
+#include <GL/glext.h>
+
+#include <memory>
+#include <stdexcept>
+
+namespace peer {
+
+/// How llvmpipe shades: fixed-function flat (GL_FLAT, provoking = last vertex), fixed-function
+/// Gouraud (GL_SMOOTH) or a GLSL 1.20 program doing per-pixel Blinn-Phong with the same lights.
+enum class gl_mode { flat, smooth, glsl_blinn_phong };
+
+inline const char* name(gl_mode m) noexcept {
+    switch (m) {
+    case gl_mode::flat: return "gl_flat";
+    case gl_mode::smooth: return "gl_smooth";
+    case gl_mode::glsl_blinn_phong: return "glsl_blinn_phong";
+    }
+    return "?";
+}
+
+/// An OSMesa context rendering into an RGBA8 buffer of up to max_width x max_height pixels,
+/// with a 24-bit depth buffer. Only one may exist (it is made current on construction).
+class osmesa_renderer {
+public:
+    osmesa_renderer(int max_width, int max_height)
+        : buffer_(std::size_t(max_width) * std::size_t(max_height)), max_w_(max_width), max_h_(max_height) {
+        ctx_ = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
+        if (!ctx_) throw std::runtime_error("OSMesaCreateContextExt failed");
+        resize(max_width, max_height);
+        OSMesaPixelStore(OSMESA_Y_UP, 0); // row 0 on top, as illum::image
+    }
+    osmesa_renderer(const osmesa_renderer&) = delete;
+    osmesa_renderer& operator=(const osmesa_renderer&) = delete;
+    ~osmesa_renderer() {
+        release_mesh();
+        if (program_) glDeleteProgram(program_);
+        OSMesaDestroyContext(ctx_);
+    }
+
+    /// Renders at width x height from now on (<= the maximum given at construction).
+    void resize(int width, int height) {
+        illum::detail::require(width > 0 && height > 0 && width <= max_w_ && height <= max_h_,
+                               "osmesa_renderer::resize", "size must be positive and within the buffer");
+        if (!OSMesaMakeCurrent(ctx_, buffer_.data(), GL_UNSIGNED_BYTE, width, height))
+            throw std::runtime_error("OSMesaMakeCurrent failed");
+        OSMesaPixelStore(OSMESA_Y_UP, 0);
+        width_ = width;
+        height_ = height;
+        glViewport(0, 0, width, height);
+    }
+    int width() const noexcept { return width_; }
+    int height() const noexcept { return height_; }
+
+    /// Uploads positions, normals and indices once into buffer objects.
+    void upload(const illum::mesh& m) {
+        release_mesh();
+        std::vector<float> interleaved;
+        interleaved.reserve(m.positions.size() * 6);
+        for (std::size_t i = 0; i < m.positions.size(); ++i) {
+            const auto& p = m.positions[i];
+            const auto& n = m.normals[i];
+            interleaved.insert(interleaved.end(), {p.x, p.y, p.z, n.x, n.y, n.z});
+        }
+        glGenBuffers(1, &vbo_);
+        glBindBuffer(GL_ARRAY_BUFFER, vbo_);
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(interleaved.size() * sizeof(float)), interleaved.data(), GL_STATIC_DRAW);
+        glGenBuffers(1, &ibo_);
+        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo_);
+        glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(m.indices.size() * sizeof(std::uint32_t)), m.indices.data(),
+                     GL_STATIC_DRAW);
+        index_count_ = GLsizei(m.indices.size());
+        glEnableClientState(GL_VERTEX_ARRAY);
+        glEnableClientState(GL_NORMAL_ARRAY);
+        glVertexPointer(3, GL_FLOAT, 6 * sizeof(float), nullptr);
+        glNormalPointer(GL_FLOAT, 6 * sizeof(float), reinterpret_cast<const void*>(3 * sizeof(float)));
+    }
+
+    /// Sets camera, material, lights and shading for `s`: depth test LESS, back faces culled,
+    /// GL_NORMALIZE on (the modelview may scale), clear colour black.
+    void configure(const scene& s, gl_mode mode) {
+        glMatrixMode(GL_PROJECTION);
+        load(s.projection(width_, height_));
+        glMatrixMode(GL_MODELVIEW);
+        glLoadIdentity(); // lights are given in eye space
+        glEnable(GL_DEPTH_TEST);
+        glDepthFunc(GL_LESS);
+        glEnable(GL_CULL_FACE);
+        glCullFace(GL_BACK);
+        glEnable(GL_NORMALIZE);
+        glClearColor(0, 0, 0, 0);
+        glClearDepth(1);
+
+        const glm::vec4 ka(s.ambient_k(), 1), kd(s.diffuse_k(), 1), ks(s.specular_k(), 1), zero(0, 0, 0, 1);
+        glMaterialfv(GL_FRONT_AND_BACK, GL_AMBIENT, &ka.x);
+        glMaterialfv(GL_FRONT_AND_BACK, GL_DIFFUSE, &kd.x);
+        glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, &ks.x);
+        glMaterialfv(GL_FRONT_AND_BACK, GL_EMISSION, &zero.x);
+        glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, float(s.shininess));
+        const glm::vec4 scene_ambient(s.scene_ambient(), 1);
+        glLightModelfv(GL_LIGHT_MODEL_AMBIENT, &scene_ambient.x);
+        glLightModeli(GL_LIGHT_MODEL_LOCAL_VIEWER, GL_FALSE);
+        glLightModeli(GL_LIGHT_MODEL_COLOR_CONTROL, GL_SINGLE_COLOR);
+        const auto lights = s.light_list();
+        for (int i = 0; i < 8; ++i) glDisable(GLenum(GL_LIGHT0 + i));
+        for (std::size_t i = 0; i < lights.size(); ++i) {
+            const GLenum id = GLenum(GL_LIGHT0 + i);
+            const glm::vec4 intensity(lights[i].intensity, 1);
+            glLightfv(id, GL_AMBIENT, &zero.x);
+            glLightfv(id, GL_DIFFUSE, &intensity.x);
+            glLightfv(id, GL_SPECULAR, &intensity.x);
+            glLightfv(id, GL_POSITION, &lights[i].position.x);
+            glLightf(id, GL_CONSTANT_ATTENUATION, lights[i].attenuation.x);
+            glLightf(id, GL_LINEAR_ATTENUATION, lights[i].attenuation.y);
+            glLightf(id, GL_QUADRATIC_ATTENUATION, lights[i].attenuation.z);
+            glEnable(id);
+        }
+        glEnable(GL_LIGHTING);
+        glShadeModel(mode == gl_mode::flat ? GL_FLAT : GL_SMOOTH);
+        if (mode == gl_mode::glsl_blinn_phong) {
+            use_program(s);
+        } else {
+            glUseProgram(0);
+        }
+        glMatrixMode(GL_MODELVIEW);
+        load(s.model_view());
+        if (GLenum e = glGetError(); e != GL_NO_ERROR)
+            throw std::runtime_error("GL error " + std::to_string(e) + " while configuring the scene");
+    }
+
+    /// One frame: clear colour and depth, draw the mesh, glFinish (which, with OSMesa, also
+    /// copies the colour buffer into the user's buffer).
+    void frame() {
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        glDrawElements(GL_TRIANGLES, index_count_, GL_UNSIGNED_INT, nullptr);
+        glFinish();
+    }
+    /// A frame that only clears (the fixed cost of clear + glFinish's copy-out).
+    void clear_frame() {
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        glFinish();
+    }
+
+    /// The colour buffer, row 0 on top.
+    illum::image<illum::rgba8> colour() const {
+        illum::image<illum::rgba8> out(width_, height_);
+        const auto* px = reinterpret_cast<const std::uint8_t*>(buffer_.data());
+        for (int y = 0; y < height_; ++y)
+            for (int x = 0; x < width_; ++x) {
+                const std::uint8_t* p = px + 4 * (std::size_t(y) * std::size_t(width_) + std::size_t(x));
+                out(x, y) = illum::rgba8{p[0], p[1], p[2], p[3]};
+            }
+        return out;
+    }
+    /// Coverage: 1 where the depth buffer was written (depth < the cleared 1.0), row 0 on top.
+    illum::image<std::uint8_t> coverage() const {
+        GLint w = 0, h = 0, bytes = 0;
+        void* depth = nullptr;
+        illum::image<std::uint8_t> out(width_, height_, 0);
+        if (!OSMesaGetDepthBuffer(ctx_, &w, &h, &bytes, &depth) || bytes != 4 || w != width_ || h != height_)
+            throw std::runtime_error("OSMesaGetDepthBuffer: unexpected depth buffer layout");
+        const auto* d = static_cast<const std::uint32_t*>(depth);
+        // the depth buffer keeps GL's bottom-up order whatever OSMESA_Y_UP says
+        const std::uint32_t cleared = d[0] > d[std::size_t(w) * h - 1] ? d[0] : d[std::size_t(w) * h - 1];
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                out(x, h - 1 - y) = d[std::size_t(y) * std::size_t(w) + std::size_t(x)] < cleared ? 1 : 0;
+        return out;
+    }
+
+    /// Renderer string (e.g. "llvmpipe (LLVM 15.0.6, 256 bits)").
+    static std::string renderer_name() {
+        const auto* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+        const auto* v = reinterpret_cast<const char*>(glGetString(GL_VERSION));
+        return std::string(r ? r : "?") + " / " + (v ? v : "?");
+    }
+
+private:
+    static void load(const glm::dmat4& m) {
+        const glm::mat4 f(m);
+        glLoadMatrixf(&f[0][0]);
+    }
+
+    void release_mesh() {
+        if (vbo_) glDeleteBuffers(1, &vbo_);
+        if (ibo_) glDeleteBuffers(1, &ibo_);
+        vbo_ = ibo_ = 0;
+    }
+
+    // GLSL 1.20 per-pixel Blinn-Phong, the loop over lights unrolled per light kind; light
+    // data as uniforms (Mesa 22.3's gl_LightSource[i].halfVector reads as zero for a
+    // directional light along +Z, so no built-in light state is used).
+    static std::string fragment_source(const scene& s) {
+        const auto lights = s.light_list();
+        std::string src = "#version 120\n"
+                          "varying vec3 eye_position;\nvarying vec3 eye_normal;\n"
+                          "uniform vec3 constant_term;\nuniform float shininess;\n"
+                          "uniform vec4 light_position[8];\nuniform vec3 light_diffuse[8];\n"
+                          "uniform vec3 light_specular[8];\nuniform vec3 light_attenuation[8];\n"
+                          "void main() {\n"
+                          "  vec3 n = normalize(eye_normal);\n"
+                          "  vec3 diffuse = constant_term;\n  vec3 specular = vec3(0.0);\n"
+                          "  vec3 l; float att; float n_dot_l;\n";
+        for (std::size_t i = 0; i < lights.size(); ++i) {
+            const std::string k = std::to_string(i);
+            if (lights[i].position.w == 0) {
+                src += "  l = light_position[" + k + "].xyz; att = 1.0;\n";
+            } else {
+                src += "  { vec3 d = light_position[" + k + "].xyz - eye_position; float dist = length(d);\n"
+                       "    l = d / dist; vec3 a = light_attenuation[" + k + "];\n"
+                       "    att = 1.0 / (a.x + dist * (a.y + dist * a.z)); }\n";
+            }
+            src += "  n_dot_l = dot(n, l);\n"
+                   "  if (n_dot_l > 0.0) {\n"
+                   "    diffuse += att * n_dot_l * light_diffuse[" + k + "];\n"
+                   "    vec3 h = normalize(l + vec3(0.0, 0.0, 1.0));\n"
+                   "    specular += att * pow(max(dot(n, h), 0.0), shininess) * light_specular[" + k + "];\n"
+                   "  }\n";
+        }
+        src += "  gl_FragColor = vec4(clamp(diffuse + specular, 0.0, 1.0), 1.0);\n}\n";
+        return src;
+    }
+
+    static GLuint compile(GLenum kind, const std::string& source) {
+        const GLuint sh = glCreateShader(kind);
+        const char* text = source.c_str();
+        glShaderSource(sh, 1, &text, nullptr);
+        glCompileShader(sh);
+        GLint ok = 0;
+        glGetShaderiv(sh, GL_COMPILE_STATUS, &ok);
+        if (!ok) {
+            char log[2048] = {};
+            glGetShaderInfoLog(sh, sizeof log, nullptr, log);
+            throw std::runtime_error(std::string("GLSL compile failed: ") + log);
+        }
+        return sh;
+    }
+
+    void use_program(const scene& s) {
+        if (program_) glDeleteProgram(program_);
+        const GLuint vs = compile(GL_VERTEX_SHADER, "#version 120\n"
+                                                    "varying vec3 eye_position;\nvarying vec3 eye_normal;\n"
+                                                    "void main() {\n"
+                                                    "  vec4 p = gl_ModelViewMatrix * gl_Vertex;\n"
+                                                    "  eye_position = p.xyz;\n"
+                                                    "  eye_normal = gl_NormalMatrix * gl_Normal;\n"
+                                                    "  gl_Position = gl_ProjectionMatrix * p;\n}\n");
+        const GLuint fs = compile(GL_FRAGMENT_SHADER, fragment_source(s));
+        program_ = glCreateProgram();
+        glAttachShader(program_, vs);
+        glAttachShader(program_, fs);
+        glLinkProgram(program_);
+        glDeleteShader(vs);
+        glDeleteShader(fs);
+        GLint ok = 0;
+        glGetProgramiv(program_, GL_LINK_STATUS, &ok);
+        if (!ok) throw std::runtime_error("GLSL link failed");
+        glUseProgram(program_);
+        const auto lights = s.light_list();
+        const glm::vec3 ka = s.ambient_k(), kd = s.diffuse_k(), ks = s.specular_k();
+        const glm::vec3 constant = ka * s.scene_ambient();
+        glUniform3fv(glGetUniformLocation(program_, "constant_term"), 1, &constant.x);
+        glUniform1f(glGetUniformLocation(program_, "shininess"), float(s.shininess));
+        for (std::size_t i = 0; i < lights.size(); ++i) {
+            std::string k = "[";
+            k += std::to_string(i);
+            k += "]";
+            const glm::vec3 d = kd * lights[i].intensity, sp = ks * lights[i].intensity;
+            glUniform4fv(glGetUniformLocation(program_, ("light_position" + k).c_str()), 1, &lights[i].position.x);
+            glUniform3fv(glGetUniformLocation(program_, ("light_diffuse" + k).c_str()), 1, &d.x);
+            glUniform3fv(glGetUniformLocation(program_, ("light_specular" + k).c_str()), 1, &sp.x);
+            glUniform3fv(glGetUniformLocation(program_, ("light_attenuation" + k).c_str()), 1,
+                         &lights[i].attenuation.x);
+        }
+    }
+
+    OSMesaContext ctx_ = nullptr;
+    std::vector<std::uint32_t> buffer_;
+    int max_w_, max_h_, width_ = 0, height_ = 0;
+    GLuint vbo_ = 0, ibo_ = 0, program_ = 0;
+    GLsizei index_count_ = 0;
+};
+
+} // namespace peer
+#endif
