@@ -1,0 +1,1143 @@
+// illum::gl: an OpenGL 1.x fixed-function facade (lighting, transforms, immediate mode and vertex arrays) over illum's lights, materials, shader and rasterizer.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <numbers>
+#include <tuple>
+#include <vector>
+
+#include <glm/mat3x3.hpp>
+#include <glm/mat4x4.hpp>
+#include <glm/matrix.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "color.hpp"
+#include "error.hpp"
+#include "illumination.hpp"
+#include "image.hpp"
+#include "light.hpp"
+#include "material.hpp"
+#include "overflow.hpp"
+#include "raster.hpp"
+
+namespace illum::gl {
+
+/// GLenum: OpenGL's enumerants, with the numeric values of <GL/gl.h> (the names drop the
+/// `GL_` prefix, so they never clash with the macros of a real <GL/gl.h>).
+using enum_type = unsigned int;
+/// GLbitfield (clear masks).
+using bitfield_type = unsigned int;
+
+// ---- errors (glGetError)
+inline constexpr enum_type NO_ERROR = 0;
+inline constexpr enum_type INVALID_ENUM = 0x0500;
+inline constexpr enum_type INVALID_VALUE = 0x0501;
+inline constexpr enum_type INVALID_OPERATION = 0x0502;
+inline constexpr enum_type STACK_OVERFLOW = 0x0503;
+inline constexpr enum_type STACK_UNDERFLOW = 0x0504;
+
+// ---- primitives (glBegin, glDrawArrays, glDrawElements)
+inline constexpr enum_type POINTS = 0x0000;
+inline constexpr enum_type LINES = 0x0001;
+inline constexpr enum_type LINE_LOOP = 0x0002;
+inline constexpr enum_type LINE_STRIP = 0x0003;
+inline constexpr enum_type TRIANGLES = 0x0004;
+inline constexpr enum_type TRIANGLE_STRIP = 0x0005;
+inline constexpr enum_type TRIANGLE_FAN = 0x0006;
+inline constexpr enum_type QUADS = 0x0007;
+inline constexpr enum_type QUAD_STRIP = 0x0008;
+inline constexpr enum_type POLYGON = 0x0009;
+
+// ---- capabilities (glEnable)
+inline constexpr enum_type CULL_FACE = 0x0B44;
+inline constexpr enum_type LIGHTING = 0x0B50;
+inline constexpr enum_type COLOR_MATERIAL = 0x0B57;
+inline constexpr enum_type DEPTH_TEST = 0x0B71;
+inline constexpr enum_type NORMALIZE = 0x0BA1;
+inline constexpr enum_type RESCALE_NORMAL = 0x803A;
+inline constexpr enum_type LIGHT0 = 0x4000;
+inline constexpr enum_type LIGHT1 = 0x4001;
+inline constexpr enum_type LIGHT2 = 0x4002;
+inline constexpr enum_type LIGHT3 = 0x4003;
+inline constexpr enum_type LIGHT4 = 0x4004;
+inline constexpr enum_type LIGHT5 = 0x4005;
+inline constexpr enum_type LIGHT6 = 0x4006;
+inline constexpr enum_type LIGHT7 = 0x4007;
+
+// ---- light and material parameters
+inline constexpr enum_type AMBIENT = 0x1200;
+inline constexpr enum_type DIFFUSE = 0x1201;
+inline constexpr enum_type SPECULAR = 0x1202;
+inline constexpr enum_type POSITION = 0x1203;
+inline constexpr enum_type SPOT_DIRECTION = 0x1204;
+inline constexpr enum_type SPOT_EXPONENT = 0x1205;
+inline constexpr enum_type SPOT_CUTOFF = 0x1206;
+inline constexpr enum_type CONSTANT_ATTENUATION = 0x1207;
+inline constexpr enum_type LINEAR_ATTENUATION = 0x1208;
+inline constexpr enum_type QUADRATIC_ATTENUATION = 0x1209;
+inline constexpr enum_type EMISSION = 0x1600;
+inline constexpr enum_type SHININESS = 0x1601;
+inline constexpr enum_type AMBIENT_AND_DIFFUSE = 0x1602;
+
+// ---- light model
+inline constexpr enum_type LIGHT_MODEL_LOCAL_VIEWER = 0x0B51;
+inline constexpr enum_type LIGHT_MODEL_TWO_SIDE = 0x0B52;
+inline constexpr enum_type LIGHT_MODEL_AMBIENT = 0x0B53;
+inline constexpr enum_type LIGHT_MODEL_COLOR_CONTROL = 0x81F8;
+inline constexpr enum_type SINGLE_COLOR = 0x81F9;
+inline constexpr enum_type SEPARATE_SPECULAR_COLOR = 0x81FA;
+
+// ---- faces, shading, provoking vertex, depth functions, matrices
+inline constexpr enum_type FRONT = 0x0404;
+inline constexpr enum_type BACK = 0x0405;
+inline constexpr enum_type FRONT_AND_BACK = 0x0408;
+inline constexpr enum_type CW = 0x0900;
+inline constexpr enum_type CCW = 0x0901;
+inline constexpr enum_type FLAT = 0x1D00;
+inline constexpr enum_type SMOOTH = 0x1D01;
+inline constexpr enum_type QUADS_FOLLOW_PROVOKING_VERTEX_CONVENTION = 0x8E4C;
+inline constexpr enum_type FIRST_VERTEX_CONVENTION = 0x8E4D;
+inline constexpr enum_type LAST_VERTEX_CONVENTION = 0x8E4E;
+inline constexpr enum_type PROVOKING_VERTEX = 0x8E4F;
+inline constexpr enum_type NEVER = 0x0200;
+inline constexpr enum_type LESS = 0x0201;
+inline constexpr enum_type EQUAL = 0x0202;
+inline constexpr enum_type LEQUAL = 0x0203;
+inline constexpr enum_type GREATER = 0x0204;
+inline constexpr enum_type NOTEQUAL = 0x0205;
+inline constexpr enum_type GEQUAL = 0x0206;
+inline constexpr enum_type ALWAYS = 0x0207;
+inline constexpr enum_type MODELVIEW = 0x1700;
+inline constexpr enum_type PROJECTION = 0x1701;
+
+// ---- buffers, arrays, pixel formats
+inline constexpr bitfield_type DEPTH_BUFFER_BIT = 0x00000100;
+inline constexpr bitfield_type COLOR_BUFFER_BIT = 0x00004000;
+inline constexpr enum_type VERTEX_ARRAY = 0x8074;
+inline constexpr enum_type NORMAL_ARRAY = 0x8075;
+inline constexpr enum_type UNSIGNED_BYTE = 0x1401;
+inline constexpr enum_type UNSIGNED_SHORT = 0x1403;
+inline constexpr enum_type UNSIGNED_INT = 0x1405;
+inline constexpr enum_type FLOAT = 0x1406;
+inline constexpr enum_type RGBA = 0x1908;
+
+// ---- queries (glGet*)
+inline constexpr enum_type CURRENT_COLOR = 0x0B00;
+inline constexpr enum_type CURRENT_NORMAL = 0x0B02;
+inline constexpr enum_type CULL_FACE_MODE = 0x0B45;
+inline constexpr enum_type FRONT_FACE = 0x0B46;
+inline constexpr enum_type SHADE_MODEL = 0x0B54;
+inline constexpr enum_type DEPTH_CLEAR_VALUE = 0x0B73;
+inline constexpr enum_type DEPTH_FUNC = 0x0B74;
+inline constexpr enum_type MATRIX_MODE = 0x0BA0;
+inline constexpr enum_type VIEWPORT = 0x0BA2;
+inline constexpr enum_type MODELVIEW_STACK_DEPTH = 0x0BA3;
+inline constexpr enum_type PROJECTION_STACK_DEPTH = 0x0BA4;
+inline constexpr enum_type MODELVIEW_MATRIX = 0x0BA6;
+inline constexpr enum_type PROJECTION_MATRIX = 0x0BA7;
+inline constexpr enum_type COLOR_CLEAR_VALUE = 0x0C22;
+inline constexpr enum_type MAX_LIGHTS = 0x0D31;
+inline constexpr enum_type MAX_MODELVIEW_STACK_DEPTH = 0x0D36;
+inline constexpr enum_type MAX_PROJECTION_STACK_DEPTH = 0x0D38;
+
+/// Depth of each matrix stack (Mesa's value; GL's minimum is 32 for MODELVIEW, 2 for PROJECTION).
+inline constexpr int matrix_stack_depth = 32;
+
+/// GL's float -> 8-bit unorm conversion as Mesa's llvmpipe performs it (measured): clamp to
+/// [0, 1] (NaN -> 0), then the low 8 mantissa bits of fl(fl(x * 255/256) + 2^15), i.e.
+/// round(255 x) with ties to even, computed with the same two float roundings.
+inline std::uint8_t unorm8_like_mesa(float x) noexcept {
+    if (!(x > 0.f)) return 0;
+    if (!(x < 1.f)) return 255;
+    const float scaled = x * (255.f / 256.f);
+    const float biased = scaled + 32768.f;
+    std::uint32_t bits = 0;
+    std::memcpy(&bits, &biased, sizeof bits);
+    return static_cast<std::uint8_t>(bits & 0xffu);
+}
+
+} // namespace illum::gl
+
+namespace illum::detail {
+
+/// One vertex's lit colours: c[0] for the front face, c[1] for the back (equal to c[0]
+/// unless two-sided lighting is on). Interpolated by the rasterizer.
+struct gl_varying {
+    rgba_f c[2];
+    friend constexpr gl_varying operator+(const gl_varying& a, const gl_varying& b) noexcept {
+        return {{a.c[0] + b.c[0], a.c[1] + b.c[1]}};
+    }
+    friend constexpr gl_varying operator*(const gl_varying& a, float s) noexcept { return {{a.c[0] * s, a.c[1] * s}}; }
+};
+
+/// The facade's raster program. Per triangle (setup): the face is chosen from the polygon's
+/// facing (two-sided lighting) and, when Flat, the colour of the provoking vertex is taken.
+/// Per fragment: the interpolated colour of that face, or the flat colour.
+template <bool Flat>
+struct gl_raster_program {
+    using varying = gl_varying;
+    using colour_type = rgba_f;
+    static constexpr bool flat = Flat;
+    struct triangle_state {
+        rgba_f flat;
+        int face;
+    };
+    bool two_side = false;
+
+    triangle_state setup(const primitive<varying>& p) const noexcept {
+        const int face = (two_side && !p.front_facing) ? 1 : 0;
+        return {p.vertices[p.provoking]->c[face], face};
+    }
+    rgba_f fragment(const triangle_state& t, const varying& v) const noexcept {
+        if constexpr (Flat) return t.flat;
+        else return v.c[t.face];
+    }
+};
+
+/// Lighting state of one GL light, in eye coordinates (Table 2.10 defaults for lights 1..).
+struct gl_light_state {
+    glm::vec4 ambient{0, 0, 0, 1}, diffuse{0, 0, 0, 1}, specular{0, 0, 0, 1};
+    glm::vec4 position{0, 0, 1, 0};
+    glm::vec3 spot_direction{0, 0, -1};
+    float spot_exponent = 0, spot_cutoff = 180;
+    float constant_attenuation = 1, linear_attenuation = 0, quadratic_attenuation = 0;
+};
+
+/// One face's material (Table 2.10 defaults).
+struct gl_material_state {
+    glm::vec4 ambient{0.2f, 0.2f, 0.2f, 1}, diffuse{0.8f, 0.8f, 0.8f, 1}, specular{0, 0, 0, 1}, emission{0, 0, 0, 1};
+    float shininess = 0;
+};
+
+inline rgba_f gl_colour(const glm::vec4& v) noexcept { return rgba_f{{v.x, v.y, v.z, v.w}}; }
+
+/// Clamp every channel to [0, 1]; NaN -> 0.
+inline rgba_f gl_clamp01(rgba_f c) noexcept {
+    for (float& x : c.c) x = x > 0.f ? (x < 1.f ? x : 1.f) : 0.f;
+    return c;
+}
+
+/// The lights a draw call evaluates, as the library's light types: the scene ambient, the
+/// directional lights (P.w = 0) and every positional light as a spot_light (cutoff 180 for
+/// point lights, which makes spot = 1).
+using gl_light_set = std::tuple<ambient_light<rgba_f>, std::vector<directional_light<rgba_f>>,
+                                std::vector<spot_light<rgba_f>>>;
+
+inline bool gl_finite4(const float* v, int n) noexcept {
+    for (int i = 0; i < n; ++i)
+        if (!is_finite(v[i])) return false;
+    return true;
+}
+
+template <class T>
+constexpr T gl_clamp_min(T v, T lo) noexcept { return v < lo ? lo : v; }
+
+} // namespace illum::detail
+
+namespace illum::gl {
+
+/// An OpenGL 1.x fixed-function context that renders into its own RGBA float colour buffer
+/// and float depth buffer (width x height, fixed at construction). Member functions mirror
+/// the GL calls one to one (`glLightfv` -> `lightfv`). Semantics follow the OpenGL 2.1
+/// specification: lighting per vertex in eye space (2.14.1, Blinn-Phong half vectors,
+/// 0^0 = 1, att * spot on every term including the light's ambient), Table 2.10 defaults,
+/// positions and spot directions transformed by the modelview current at the call, normals by
+/// its inverse transpose, two-sided lighting chosen per polygon, SEPARATE_SPECULAR_COLOR,
+/// provoking vertices per Table 2.12 / ARB_provoking_vertex, the first error sticking until
+/// `get_error` reads it, and a bad call changing no state.
+/// Rasterization: illum's rasterizer with Mesa llvmpipe's conventions (pixel centres at +0.5,
+/// 8 subpixel bits, bottom-left fill rule in image orientation, perspective-correct colours).
+/// Departures (documented, deliberate):
+/// - colours given to lightfv / materialfv / light_modelfv must be finite and >= 0 and
+///   positions finite (the library's light and material invariants); otherwise INVALID_VALUE;
+/// - materialfv between begin and end is INVALID_OPERATION (per-vertex material changes are
+///   not supported), as are the other state calls GL forbids there;
+/// - a zero spot direction with a cutoff below 180 makes the light contribute nothing;
+/// - lines and points are not rasterized (begin(LINES) etc. draw nothing, no error);
+/// - for lighting the eye-space vertex is taken as (x, y, z) of M v (w assumed 1, as Mesa).
+/// `MaxLights` is the number of lights (GL requires >= 8).
+template <std::size_t MaxLights = 8>
+class context {
+    static_assert(MaxLights >= 1, "a GL context has at least one light");
+
+public:
+    using colour_type = rgba_f;
+    static constexpr std::size_t max_lights = MaxLights;
+
+    /// A context whose framebuffer is `width` x `height` pixels (each in [1, 16384]),
+    /// cleared to colour (0,0,0,0) and depth 1, viewport the whole buffer.
+    context(int width, int height) {
+        illum::detail::require(width >= 1 && width <= 16384 && height >= 1 && height <= 16384, "gl::context",
+                               "width and height must be in [1, 16384]");
+        colour_ = image<rgba_f>(width, height, rgba_f::zero());
+        depth_ = image<float>(width, height, 1.f);
+        viewport_ = {0, 0, width, height};
+        lights_[0].diffuse = glm::vec4(1);
+        lights_[0].specular = glm::vec4(1);
+        modelview_.push_back(glm::mat4(1));
+        projection_.push_back(glm::mat4(1));
+    }
+
+    int width() const noexcept { return colour_.width(); }
+    int height() const noexcept { return colour_.height(); }
+    /// The colour buffer (row 0 is the top, i.e. window row height-1).
+    const image<rgba_f>& colour_buffer() const noexcept { return colour_; }
+    /// The depth buffer, window depth in [0, 1] (row 0 is the top).
+    const image<float>& depth_buffer() const noexcept { return depth_; }
+
+    // ------------------------------------------------------------ errors
+
+    /// glGetError: the first error recorded since the last call (then cleared), or NO_ERROR.
+    enum_type get_error() noexcept {
+        const enum_type e = error_;
+        error_ = NO_ERROR;
+        return e;
+    }
+
+    // ------------------------------------------------------------ capabilities
+
+    /// glEnable / glDisable: LIGHTING, LIGHTi, DEPTH_TEST, CULL_FACE, NORMALIZE,
+    /// RESCALE_NORMAL, VERTEX_ARRAY/NORMAL_ARRAY (as enable_client_state). Other caps: INVALID_ENUM.
+    void enable(enum_type cap) { set_cap(cap, true); }
+    void disable(enum_type cap) { set_cap(cap, false); }
+    /// glIsEnabled (INVALID_ENUM and false for unknown caps).
+    bool is_enabled(enum_type cap) {
+        if (bool* flag = cap_flag(cap)) return *flag;
+        record(INVALID_ENUM);
+        return false;
+    }
+    /// glEnableClientState / glDisableClientState: VERTEX_ARRAY, NORMAL_ARRAY.
+    void enable_client_state(enum_type array) { set_client_state(array, true); }
+    void disable_client_state(enum_type array) { set_client_state(array, false); }
+
+    // ------------------------------------------------------------ lights
+
+    /// glLightfv(light, pname, params). AMBIENT/DIFFUSE/SPECULAR: 4 components (finite, >= 0
+    /// here); POSITION: 4 components, transformed by the current modelview; SPOT_DIRECTION:
+    /// 3 components, transformed by its upper-left 3x3; the scalar pnames as lightf.
+    void lightfv(enum_type light, enum_type pname, const float* params) {
+        if (!outside_begin()) return;
+        detail::gl_light_state* l = light_at(light);
+        if (!l) return record(INVALID_ENUM);
+        if (!params) return record(INVALID_VALUE);
+        switch (pname) {
+        case AMBIENT: case DIFFUSE: case SPECULAR: {
+            if (!colour_ok(params)) return record(INVALID_VALUE);
+            const glm::vec4 c(params[0], params[1], params[2], params[3]);
+            (pname == AMBIENT ? l->ambient : pname == DIFFUSE ? l->diffuse : l->specular) = c;
+            return;
+        }
+        case POSITION: {
+            if (!illum::detail::gl_finite4(params, 4)) return record(INVALID_VALUE);
+            const glm::vec4 eye = modelview_.back() * glm::vec4(params[0], params[1], params[2], params[3]);
+            if (!illum::detail::gl_finite4(&eye.x, 4)) return record(INVALID_VALUE);
+            l->position = eye;
+            return;
+        }
+        case SPOT_DIRECTION: {
+            if (!illum::detail::gl_finite4(params, 3)) return record(INVALID_VALUE);
+            const glm::vec3 eye = glm::mat3(modelview_.back()) * glm::vec3(params[0], params[1], params[2]);
+            if (!illum::detail::gl_finite4(&eye.x, 3)) return record(INVALID_VALUE);
+            l->spot_direction = eye;
+            return;
+        }
+        default: return lightf(light, pname, params[0]);
+        }
+    }
+    /// glLightf: SPOT_EXPONENT in [0, 128], SPOT_CUTOFF in [0, 90] or 180, the three
+    /// attenuation factors >= 0 (else INVALID_VALUE); vector pnames are INVALID_ENUM.
+    void lightf(enum_type light, enum_type pname, float value) {
+        if (!outside_begin()) return;
+        detail::gl_light_state* l = light_at(light);
+        if (!l) return record(INVALID_ENUM);
+        switch (pname) {
+        case SPOT_EXPONENT:
+            if (!(value >= 0.f && value <= 128.f)) return record(INVALID_VALUE);
+            l->spot_exponent = value;
+            return;
+        case SPOT_CUTOFF:
+            if (!((value >= 0.f && value <= 90.f) || value == 180.f)) return record(INVALID_VALUE);
+            l->spot_cutoff = value;
+            return;
+        case CONSTANT_ATTENUATION: case LINEAR_ATTENUATION: case QUADRATIC_ATTENUATION:
+            if (!(value >= 0.f) || !illum::detail::is_finite(value)) return record(INVALID_VALUE);
+            (pname == CONSTANT_ATTENUATION ? l->constant_attenuation
+             : pname == LINEAR_ATTENUATION ? l->linear_attenuation
+                                           : l->quadratic_attenuation) = value;
+            return;
+        default: return record(INVALID_ENUM);
+        }
+    }
+    /// glGetLightfv: the stored (eye-space) values; 4, 3 or 1 floats written.
+    void get_lightfv(enum_type light, enum_type pname, float* out) {
+        const detail::gl_light_state* l = light_at(light);
+        if (!l) return record(INVALID_ENUM);
+        auto put = [&](const float* v, int n) { for (int i = 0; i < n; ++i) out[i] = v[i]; };
+        switch (pname) {
+        case AMBIENT: return put(&l->ambient.x, 4);
+        case DIFFUSE: return put(&l->diffuse.x, 4);
+        case SPECULAR: return put(&l->specular.x, 4);
+        case POSITION: return put(&l->position.x, 4);
+        case SPOT_DIRECTION: return put(&l->spot_direction.x, 3);
+        case SPOT_EXPONENT: return put(&l->spot_exponent, 1);
+        case SPOT_CUTOFF: return put(&l->spot_cutoff, 1);
+        case CONSTANT_ATTENUATION: return put(&l->constant_attenuation, 1);
+        case LINEAR_ATTENUATION: return put(&l->linear_attenuation, 1);
+        case QUADRATIC_ATTENUATION: return put(&l->quadratic_attenuation, 1);
+        default: return record(INVALID_ENUM);
+        }
+    }
+
+    /// glLightModelfv: LIGHT_MODEL_AMBIENT (4 floats, finite and >= 0 here), or the scalar
+    /// pnames as light_modelf.
+    void light_modelfv(enum_type pname, const float* params) {
+        if (!outside_begin()) return;
+        if (!params) return record(INVALID_VALUE);
+        if (pname == LIGHT_MODEL_AMBIENT) {
+            if (!colour_ok(params)) return record(INVALID_VALUE);
+            scene_ambient_ = glm::vec4(params[0], params[1], params[2], params[3]);
+            return;
+        }
+        light_modelf(pname, params[0]);
+    }
+    /// glLightModelf: LOCAL_VIEWER and TWO_SIDE (non-zero = true), COLOR_CONTROL
+    /// (SINGLE_COLOR or SEPARATE_SPECULAR_COLOR, else INVALID_ENUM).
+    void light_modelf(enum_type pname, float value) {
+        if (!outside_begin()) return;
+        switch (pname) {
+        case LIGHT_MODEL_LOCAL_VIEWER: local_viewer_ = value != 0.f; return;
+        case LIGHT_MODEL_TWO_SIDE: two_side_ = value != 0.f; return;
+        case LIGHT_MODEL_COLOR_CONTROL:
+            if (value == float(SINGLE_COLOR)) color_control_ = SINGLE_COLOR;
+            else if (value == float(SEPARATE_SPECULAR_COLOR)) color_control_ = SEPARATE_SPECULAR_COLOR;
+            else record(INVALID_ENUM);
+            return;
+        default: return record(INVALID_ENUM);
+        }
+    }
+    /// glLightModeli (as light_modelf; COLOR_CONTROL takes the enum value exactly).
+    void light_modeli(enum_type pname, int value) {
+        if (pname == LIGHT_MODEL_COLOR_CONTROL) {
+            if (!outside_begin()) return;
+            if (value != int(SINGLE_COLOR) && value != int(SEPARATE_SPECULAR_COLOR)) return record(INVALID_ENUM);
+            color_control_ = static_cast<enum_type>(value);
+            return;
+        }
+        if (pname == LIGHT_MODEL_AMBIENT) {
+            if (!outside_begin()) return;
+            return record(INVALID_ENUM); // needs four values
+        }
+        light_modelf(pname, float(value));
+    }
+
+    // ------------------------------------------------------------ materials
+
+    /// glMaterialfv(face, pname, params): face FRONT, BACK or FRONT_AND_BACK; pname AMBIENT,
+    /// DIFFUSE, SPECULAR, EMISSION, AMBIENT_AND_DIFFUSE (4 floats, finite and >= 0 here) or
+    /// SHININESS (1 float in [0, 128]).
+    void materialfv(enum_type face, enum_type pname, const float* params) {
+        if (!outside_begin()) return;
+        if (face != FRONT && face != BACK && face != FRONT_AND_BACK) return record(INVALID_ENUM);
+        if (!params) return record(INVALID_VALUE);
+        if (pname == SHININESS) return materialf(face, pname, params[0]);
+        if (pname != AMBIENT && pname != DIFFUSE && pname != SPECULAR && pname != EMISSION &&
+            pname != AMBIENT_AND_DIFFUSE)
+            return record(INVALID_ENUM);
+        if (!colour_ok(params)) return record(INVALID_VALUE);
+        const glm::vec4 c(params[0], params[1], params[2], params[3]);
+        for (int f = 0; f < 2; ++f) {
+            if ((f == 0 && face == BACK) || (f == 1 && face == FRONT)) continue;
+            detail::gl_material_state& m = materials_[f];
+            if (pname == AMBIENT || pname == AMBIENT_AND_DIFFUSE) m.ambient = c;
+            if (pname == DIFFUSE || pname == AMBIENT_AND_DIFFUSE) m.diffuse = c;
+            if (pname == SPECULAR) m.specular = c;
+            if (pname == EMISSION) m.emission = c;
+        }
+    }
+    /// glMaterialf: only SHININESS (in [0, 128], else INVALID_VALUE); other pnames INVALID_ENUM.
+    void materialf(enum_type face, enum_type pname, float value) {
+        if (!outside_begin()) return;
+        if (face != FRONT && face != BACK && face != FRONT_AND_BACK) return record(INVALID_ENUM);
+        if (pname != SHININESS) return record(INVALID_ENUM);
+        if (!(value >= 0.f && value <= 128.f)) return record(INVALID_VALUE);
+        if (face != BACK) materials_[0].shininess = value;
+        if (face != FRONT) materials_[1].shininess = value;
+    }
+    /// glGetMaterialfv: face FRONT or BACK.
+    void get_materialfv(enum_type face, enum_type pname, float* out) {
+        if (face != FRONT && face != BACK) return record(INVALID_ENUM);
+        const detail::gl_material_state& m = materials_[face == FRONT ? 0 : 1];
+        auto put = [&](const float* v, int n) { for (int i = 0; i < n; ++i) out[i] = v[i]; };
+        switch (pname) {
+        case AMBIENT: return put(&m.ambient.x, 4);
+        case DIFFUSE: return put(&m.diffuse.x, 4);
+        case SPECULAR: return put(&m.specular.x, 4);
+        case EMISSION: return put(&m.emission.x, 4);
+        case SHININESS: return put(&m.shininess, 1);
+        default: return record(INVALID_ENUM);
+        }
+    }
+
+    // ------------------------------------------------------------ rasterization state
+
+    /// glShadeModel: FLAT or SMOOTH.
+    void shade_model(enum_type mode) {
+        if (!outside_begin()) return;
+        if (mode != FLAT && mode != SMOOTH) return record(INVALID_ENUM);
+        shade_model_ = mode;
+    }
+    /// glProvokingVertex: FIRST_VERTEX_CONVENTION or LAST_VERTEX_CONVENTION.
+    void provoking_vertex(enum_type mode) {
+        if (!outside_begin()) return;
+        if (mode != FIRST_VERTEX_CONVENTION && mode != LAST_VERTEX_CONVENTION) return record(INVALID_ENUM);
+        provoking_ = mode;
+    }
+    /// glFrontFace: CW or CCW (window-space winding of front faces).
+    void front_face(enum_type mode) {
+        if (!outside_begin()) return;
+        if (mode != CW && mode != CCW) return record(INVALID_ENUM);
+        front_face_ = mode;
+    }
+    /// glCullFace: FRONT, BACK or FRONT_AND_BACK (used while CULL_FACE is enabled).
+    void cull_face(enum_type mode) {
+        if (!outside_begin()) return;
+        if (mode != FRONT && mode != BACK && mode != FRONT_AND_BACK) return record(INVALID_ENUM);
+        cull_face_ = mode;
+    }
+    /// glDepthFunc: NEVER, LESS, EQUAL, LEQUAL, GREATER, NOTEQUAL, GEQUAL, ALWAYS.
+    void depth_func(enum_type func) {
+        if (!outside_begin()) return;
+        if (func < NEVER || func > ALWAYS) return record(INVALID_ENUM);
+        depth_func_ = func;
+    }
+    /// glViewport: width, height >= 0 (else INVALID_VALUE); width and height are silently
+    /// clamped to MAX_VIEWPORT_DIMS = 16384 as GL does, x and y to [-2^18, 2^18].
+    void viewport(int x, int y, int w, int h) {
+        if (!outside_begin()) return;
+        if (w < 0 || h < 0) return record(INVALID_VALUE);
+        constexpr int max_dim = 16384, max_origin = 1 << 18;
+        const auto clamp = [](int v, int lo, int hi) { return v < lo ? lo : (v > hi ? hi : v); };
+        viewport_ = {clamp(x, -max_origin, max_origin), clamp(y, -max_origin, max_origin), clamp(w, 0, max_dim),
+                     clamp(h, 0, max_dim)};
+    }
+    /// glClearColor (each value clamped to [0, 1], as GL 2.1).
+    void clear_color(float r, float g, float b, float a) {
+        if (!outside_begin()) return;
+        clear_colour_ = detail::gl_clamp01(rgba_f{{r, g, b, a}});
+    }
+    /// glClearDepth (clamped to [0, 1]).
+    void clear_depth(double d) {
+        if (!outside_begin()) return;
+        clear_depth_ = d > 0 ? (d < 1 ? float(d) : 1.f) : 0.f;
+    }
+    /// glClear: COLOR_BUFFER_BIT and/or DEPTH_BUFFER_BIT (other bits INVALID_VALUE). Clears
+    /// the whole buffer (no scissor).
+    void clear(bitfield_type mask) {
+        if (!outside_begin()) return;
+        if (mask & ~(COLOR_BUFFER_BIT | DEPTH_BUFFER_BIT)) return record(INVALID_VALUE);
+        if (mask & COLOR_BUFFER_BIT) colour_.view().fill(clear_colour_);
+        if (mask & DEPTH_BUFFER_BIT) depth_.view().fill(clear_depth_);
+    }
+
+    // ------------------------------------------------------------ matrices
+
+    /// glMatrixMode: MODELVIEW or PROJECTION.
+    void matrix_mode(enum_type mode) {
+        if (!outside_begin()) return;
+        if (mode != MODELVIEW && mode != PROJECTION) return record(INVALID_ENUM);
+        matrix_mode_ = mode;
+    }
+    /// glLoadIdentity.
+    void load_identity() { if (outside_begin()) current() = glm::mat4(1); }
+    /// glLoadMatrixf: 16 floats, column-major (m[12..14] is the translation).
+    void load_matrixf(const float* m) {
+        if (!outside_begin()) return;
+        if (!m) return record(INVALID_VALUE);
+        current() = from_column_major(m);
+    }
+    /// glMultMatrixf: current = current * M.
+    void mult_matrixf(const float* m) {
+        if (!outside_begin()) return;
+        if (!m) return record(INVALID_VALUE);
+        current() = current() * from_column_major(m);
+    }
+    /// glPushMatrix: STACK_OVERFLOW beyond `matrix_stack_depth`.
+    void push_matrix() {
+        if (!outside_begin()) return;
+        auto& s = stack();
+        if (s.size() >= std::size_t(matrix_stack_depth)) return record(STACK_OVERFLOW);
+        s.push_back(s.back());
+    }
+    /// glPopMatrix: STACK_UNDERFLOW at depth 1.
+    void pop_matrix() {
+        if (!outside_begin()) return;
+        auto& s = stack();
+        if (s.size() <= 1) return record(STACK_UNDERFLOW);
+        s.pop_back();
+    }
+    /// glTranslatef: current = current * T(x, y, z).
+    void translatef(float x, float y, float z) {
+        if (!outside_begin()) return;
+        glm::mat4 t(1);
+        t[3] = glm::vec4(x, y, z, 1);
+        current() = current() * t;
+    }
+    /// glScalef: current = current * S(x, y, z).
+    void scalef(float x, float y, float z) {
+        if (!outside_begin()) return;
+        glm::mat4 s(1);
+        s[0][0] = x;
+        s[1][1] = y;
+        s[2][2] = z;
+        current() = current() * s;
+    }
+    /// glRotatef: rotation by `angle` degrees about the axis (x, y, z), counter-clockwise
+    /// looking down the axis: R = u u^T + cos a (I - u u^T) + sin a [u]x with u the unit axis.
+    /// A zero axis leaves the matrix unchanged (as Mesa).
+    void rotatef(float angle, float x, float y, float z) {
+        if (!outside_begin()) return;
+        const double len = std::sqrt(double(x) * x + double(y) * y + double(z) * z);
+        if (!(len > 0) || !illum::detail::is_finite(len)) return;
+        const double ux = x / len, uy = y / len, uz = z / len;
+        const double a = double(angle) * std::numbers::pi / 180.0, c = std::cos(a), s = std::sin(a), k = 1 - c;
+        glm::mat4 r(1); // r[column][row]
+        r[0][0] = float(ux * ux * k + c);
+        r[1][0] = float(ux * uy * k - uz * s);
+        r[2][0] = float(ux * uz * k + uy * s);
+        r[0][1] = float(uy * ux * k + uz * s);
+        r[1][1] = float(uy * uy * k + c);
+        r[2][1] = float(uy * uz * k - ux * s);
+        r[0][2] = float(uz * ux * k - uy * s);
+        r[1][2] = float(uz * uy * k + ux * s);
+        r[2][2] = float(uz * uz * k + c);
+        current() = current() * r;
+    }
+    /// glFrustum: perspective projection; INVALID_VALUE unless near, far > 0, left != right,
+    /// bottom != top, near != far.
+    void frustum(double l, double r, double b, double t, double n, double f) {
+        if (!outside_begin()) return;
+        if (!(n > 0) || !(f > 0) || l == r || b == t || n == f) return record(INVALID_VALUE);
+        glm::mat4 m(0);
+        m[0][0] = float(2 * n / (r - l));
+        m[1][1] = float(2 * n / (t - b));
+        m[2][0] = float((r + l) / (r - l));
+        m[2][1] = float((t + b) / (t - b));
+        m[2][2] = float(-(f + n) / (f - n));
+        m[2][3] = -1;
+        m[3][2] = float(-2 * f * n / (f - n));
+        current() = current() * m;
+    }
+    /// glOrtho: parallel projection; INVALID_VALUE if left == right, bottom == top or near == far.
+    void ortho(double l, double r, double b, double t, double n, double f) {
+        if (!outside_begin()) return;
+        if (l == r || b == t || n == f) return record(INVALID_VALUE);
+        glm::mat4 m(1);
+        m[0][0] = float(2 / (r - l));
+        m[1][1] = float(2 / (t - b));
+        m[2][2] = float(-2 / (f - n));
+        m[3][0] = float(-(r + l) / (r - l));
+        m[3][1] = float(-(t + b) / (t - b));
+        m[3][2] = float(-(f + n) / (f - n));
+        current() = current() * m;
+    }
+
+    // ------------------------------------------------------------ vertices
+
+    /// glColor4f / glColor3f (alpha 1): the current colour, used when LIGHTING is disabled.
+    void color4f(float r, float g, float b, float a) noexcept { current_colour_ = {r, g, b, a}; }
+    void color3f(float r, float g, float b) noexcept { current_colour_ = {r, g, b, 1}; }
+    /// glNormal3f: the current normal (object space).
+    void normal3f(float x, float y, float z) noexcept { current_normal_ = {x, y, z}; }
+    /// glVertex2f/3f/4f: a vertex of the primitive being built, with the current normal and
+    /// colour. Outside begin/end GL leaves the effect undefined; here it is ignored.
+    void vertex4f(float x, float y, float z, float w) {
+        if (!in_begin_) return;
+        batch_.push_back({glm::vec4(x, y, z, w), current_normal_, current_colour_});
+    }
+    void vertex3f(float x, float y, float z) { vertex4f(x, y, z, 1); }
+    void vertex2f(float x, float y) { vertex4f(x, y, 0, 1); }
+
+    /// glBegin: TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN, QUADS, QUAD_STRIP, POLYGON (and
+    /// POINTS / LINES*, which draw nothing). INVALID_ENUM for others; INVALID_OPERATION inside begin.
+    void begin(enum_type mode) {
+        if (in_begin_) return record(INVALID_OPERATION);
+        if (mode > POLYGON) return record(INVALID_ENUM);
+        in_begin_ = true;
+        begin_mode_ = mode;
+        batch_.clear();
+    }
+    /// glEnd: draws the primitive(s) built since begin (INVALID_OPERATION without begin).
+    void end() {
+        if (!in_begin_) return record(INVALID_OPERATION);
+        in_begin_ = false;
+        std::vector<std::uint32_t> order(batch_.size());
+        for (std::size_t i = 0; i < order.size(); ++i) order[i] = std::uint32_t(i);
+        draw(begin_mode_, batch_, order);
+    }
+
+    /// glVertexPointer: size 2, 3 or 4 (INVALID_VALUE), type FLOAT (INVALID_ENUM), stride >= 0
+    /// bytes (0 = tightly packed). The pointer is read at draw time.
+    void vertex_pointer(int size, enum_type type, int stride, const void* pointer) {
+        if (!outside_begin()) return;
+        if (size < 2 || size > 4 || stride < 0) return record(INVALID_VALUE);
+        if (type != FLOAT) return record(INVALID_ENUM);
+        vertex_array_ = {size, stride == 0 ? int(size * sizeof(float)) : stride, static_cast<const unsigned char*>(pointer)};
+    }
+    /// glNormalPointer: type FLOAT, stride >= 0 bytes.
+    void normal_pointer(enum_type type, int stride, const void* pointer) {
+        if (!outside_begin()) return;
+        if (stride < 0) return record(INVALID_VALUE);
+        if (type != FLOAT) return record(INVALID_ENUM);
+        normal_array_ = {3, stride == 0 ? int(3 * sizeof(float)) : stride, static_cast<const unsigned char*>(pointer)};
+    }
+    /// glDrawArrays: vertices first .. first+count-1 of the enabled arrays. INVALID_VALUE for
+    /// count < 0 or first < 0, INVALID_ENUM for a bad mode. Nothing is drawn without VERTEX_ARRAY.
+    void draw_arrays(enum_type mode, int first, int count) {
+        if (!outside_begin()) return;
+        if (mode > POLYGON) return record(INVALID_ENUM);
+        if (count < 0 || first < 0) return record(INVALID_VALUE);
+        if (!vertex_array_enabled_ || !vertex_array_.data || count == 0) return;
+        std::vector<std::uint32_t> order(static_cast<std::size_t>(count));
+        for (int i = 0; i < count; ++i) order[std::size_t(i)] = std::uint32_t(first + i);
+        draw_indexed(mode, order);
+    }
+    /// glDrawElements: `count` indices of `type` UNSIGNED_INT or UNSIGNED_SHORT (UNSIGNED_BYTE
+    /// too) read from `indices`. INVALID_ENUM for a bad mode or type, INVALID_VALUE for count < 0.
+    void draw_elements(enum_type mode, int count, enum_type type, const void* indices) {
+        if (!outside_begin()) return;
+        if (mode > POLYGON) return record(INVALID_ENUM);
+        if (type != UNSIGNED_INT && type != UNSIGNED_SHORT && type != UNSIGNED_BYTE) return record(INVALID_ENUM);
+        if (count < 0) return record(INVALID_VALUE);
+        if (!vertex_array_enabled_ || !vertex_array_.data || count == 0 || !indices) return;
+        std::vector<std::uint32_t> order(static_cast<std::size_t>(count));
+        for (int i = 0; i < count; ++i) {
+            if (type == UNSIGNED_INT) order[std::size_t(i)] = static_cast<const std::uint32_t*>(indices)[i];
+            else if (type == UNSIGNED_SHORT) order[std::size_t(i)] = static_cast<const std::uint16_t*>(indices)[i];
+            else order[std::size_t(i)] = static_cast<const std::uint8_t*>(indices)[i];
+        }
+        draw_indexed(mode, order);
+    }
+
+    // ------------------------------------------------------------ read back and queries
+
+    /// glReadPixels(x, y, w, h, RGBA, UNSIGNED_BYTE, data): rows bottom-up from window row y,
+    /// 4 bytes per pixel, converted like Mesa (`unorm8_like_mesa`). Pixels outside the buffer
+    /// are not written. INVALID_VALUE for negative sizes, INVALID_ENUM for other formats.
+    void read_pixels(int x, int y, int w, int h, enum_type format, enum_type type, void* data) {
+        if (!outside_begin()) return;
+        if (w < 0 || h < 0) return record(INVALID_VALUE);
+        if (format != RGBA || type != UNSIGNED_BYTE) return record(INVALID_ENUM);
+        if (!data) return;
+        auto* out = static_cast<std::uint8_t*>(data);
+        for (int j = 0; j < h; ++j) {
+            const long long wy = (long long)y + j;
+            if (wy < 0 || wy >= height()) continue;
+            const int row = height() - 1 - int(wy);
+            for (int i = 0; i < w; ++i) {
+                const long long wx = (long long)x + i;
+                if (wx < 0 || wx >= width()) continue;
+                const rgba_f& c = colour_(int(wx), row);
+                std::uint8_t* p = out + (std::size_t(j) * std::size_t(w) + std::size_t(i)) * 4;
+                for (int k = 0; k < 4; ++k) p[k] = unorm8_like_mesa(c[std::size_t(k)]);
+            }
+        }
+    }
+    /// The whole colour buffer as RGBA8, bottom-up rows (what read_pixels(0, 0, w, h) gives).
+    std::vector<std::uint8_t> read_pixels() {
+        std::vector<std::uint8_t> out(std::size_t(width()) * std::size_t(height()) * 4);
+        read_pixels(0, 0, width(), height(), RGBA, UNSIGNED_BYTE, out.data());
+        return out;
+    }
+
+    /// glGetIntegerv for the integer state above (VIEWPORT writes 4 values).
+    void get_integerv(enum_type pname, int* out) {
+        switch (pname) {
+        case MAX_LIGHTS: *out = int(MaxLights); return;
+        case SHADE_MODEL: *out = int(shade_model_); return;
+        case PROVOKING_VERTEX: *out = int(provoking_); return;
+        case QUADS_FOLLOW_PROVOKING_VERTEX_CONVENTION: *out = 1; return;
+        case FRONT_FACE: *out = int(front_face_); return;
+        case CULL_FACE_MODE: *out = int(cull_face_); return;
+        case DEPTH_FUNC: *out = int(depth_func_); return;
+        case MATRIX_MODE: *out = int(matrix_mode_); return;
+        case MODELVIEW_STACK_DEPTH: *out = int(modelview_.size()); return;
+        case PROJECTION_STACK_DEPTH: *out = int(projection_.size()); return;
+        case MAX_MODELVIEW_STACK_DEPTH: case MAX_PROJECTION_STACK_DEPTH: *out = matrix_stack_depth; return;
+        case LIGHT_MODEL_LOCAL_VIEWER: *out = local_viewer_; return;
+        case LIGHT_MODEL_TWO_SIDE: *out = two_side_; return;
+        case LIGHT_MODEL_COLOR_CONTROL: *out = int(color_control_); return;
+        case VIEWPORT:
+            out[0] = viewport_[0]; out[1] = viewport_[1]; out[2] = viewport_[2]; out[3] = viewport_[3];
+            return;
+        default: return record(INVALID_ENUM);
+        }
+    }
+    /// glGetFloatv: MODELVIEW_MATRIX / PROJECTION_MATRIX (16, column-major), CURRENT_COLOR,
+    /// COLOR_CLEAR_VALUE, LIGHT_MODEL_AMBIENT (4), CURRENT_NORMAL (3), DEPTH_CLEAR_VALUE (1).
+    void get_floatv(enum_type pname, float* out) {
+        auto put = [&](const float* v, int n) { for (int i = 0; i < n; ++i) out[i] = v[i]; };
+        switch (pname) {
+        case MODELVIEW_MATRIX: return put(&modelview_.back()[0][0], 16);
+        case PROJECTION_MATRIX: return put(&projection_.back()[0][0], 16);
+        case CURRENT_COLOR: return put(&current_colour_.x, 4);
+        case CURRENT_NORMAL: return put(&current_normal_.x, 3);
+        case COLOR_CLEAR_VALUE: return put(clear_colour_.c, 4);
+        case LIGHT_MODEL_AMBIENT: return put(&scene_ambient_.x, 4);
+        case DEPTH_CLEAR_VALUE: return put(&clear_depth_, 1);
+        default: return record(INVALID_ENUM);
+        }
+    }
+
+private:
+    struct vertex_in {
+        glm::vec4 position;
+        glm::vec3 normal;
+        glm::vec4 colour;
+    };
+    struct array_source {
+        int size = 0, stride = 0;
+        const unsigned char* data = nullptr;
+    };
+
+    void record(enum_type e) noexcept {
+        if (error_ == NO_ERROR) error_ = e;
+    }
+    /// True outside begin/end; inside, records INVALID_OPERATION.
+    bool outside_begin() noexcept {
+        if (in_begin_) record(INVALID_OPERATION);
+        return !in_begin_;
+    }
+    static bool colour_ok(const float* v) noexcept {
+        for (int i = 0; i < 4; ++i)
+            if (!(v[i] >= 0.f) || !illum::detail::is_finite(v[i])) return false;
+        return true;
+    }
+    detail::gl_light_state* light_at(enum_type light) noexcept {
+        if (light < LIGHT0 || light - LIGHT0 >= MaxLights) return nullptr;
+        return &lights_[light - LIGHT0];
+    }
+    bool* cap_flag(enum_type cap) noexcept {
+        switch (cap) {
+        case LIGHTING: return &lighting_;
+        case DEPTH_TEST: return &depth_test_;
+        case CULL_FACE: return &cull_enabled_;
+        case NORMALIZE: return &normalize_;
+        case RESCALE_NORMAL: return &rescale_normal_;
+        case VERTEX_ARRAY: return &vertex_array_enabled_;
+        case NORMAL_ARRAY: return &normal_array_enabled_;
+        default:
+            if (cap >= LIGHT0 && cap - LIGHT0 < MaxLights) return &light_enabled_[cap - LIGHT0];
+            return nullptr;
+        }
+    }
+    void set_cap(enum_type cap, bool on) {
+        if (!outside_begin()) return;
+        bool* flag = cap == VERTEX_ARRAY || cap == NORMAL_ARRAY ? nullptr : cap_flag(cap); // client state
+        if (flag) *flag = on;
+        else record(INVALID_ENUM);
+    }
+    void set_client_state(enum_type array, bool on) {
+        if (array == VERTEX_ARRAY) vertex_array_enabled_ = on;
+        else if (array == NORMAL_ARRAY) normal_array_enabled_ = on;
+        else record(INVALID_ENUM);
+    }
+    std::vector<glm::mat4>& stack() noexcept { return matrix_mode_ == MODELVIEW ? modelview_ : projection_; }
+    glm::mat4& current() noexcept { return stack().back(); }
+    static glm::mat4 from_column_major(const float* m) noexcept {
+        glm::mat4 r;
+        for (int c = 0; c < 4; ++c)
+            for (int k = 0; k < 4; ++k) r[c][k] = m[c * 4 + k];
+        return r;
+    }
+
+    void draw_indexed(enum_type mode, const std::vector<std::uint32_t>& order) {
+        // gather only the referenced vertices, in index order
+        std::vector<vertex_in> verts(order.size());
+        for (std::size_t i = 0; i < order.size(); ++i) {
+            const auto* p = reinterpret_cast<const float*>(vertex_array_.data + std::size_t(order[i]) * std::size_t(vertex_array_.stride));
+            glm::vec4 pos(p[0], p[1], 0, 1);
+            if (vertex_array_.size >= 3) pos.z = p[2];
+            if (vertex_array_.size == 4) pos.w = p[3];
+            glm::vec3 n = current_normal_;
+            if (normal_array_enabled_ && normal_array_.data) {
+                const auto* q = reinterpret_cast<const float*>(normal_array_.data + std::size_t(order[i]) * std::size_t(normal_array_.stride));
+                n = glm::vec3(q[0], q[1], q[2]);
+            }
+            verts[i] = {pos, n, current_colour_};
+        }
+        std::vector<std::uint32_t> seq(order.size());
+        for (std::size_t i = 0; i < seq.size(); ++i) seq[i] = std::uint32_t(i);
+        draw(mode, verts, seq);
+        // GL: after DrawArrays with the normal array enabled, the current normal is undefined; left unchanged here.
+    }
+
+    /// Builds the library's light set for this draw, in eye space. A directional light with a
+    /// cutoff below 180 gets its (constant) spot factor folded into its intensities (the
+    /// specification applies spot to every light; note Mesa ignores it for directional lights).
+    detail::gl_light_set build_lights() const {
+        detail::gl_light_set set{ambient_light<rgba_f>(detail::gl_colour(scene_ambient_)), {}, {}};
+        for (std::size_t i = 0; i < MaxLights; ++i) {
+            if (!light_enabled_[i]) continue;
+            const detail::gl_light_state& l = lights_[i];
+            const rgba_f a = detail::gl_colour(l.ambient), d = detail::gl_colour(l.diffuse), s = detail::gl_colour(l.specular);
+            const glm::vec3 dir = l.spot_direction;
+            const bool has_dir = glm::dot(dir, dir) > 0.f;
+            if (l.spot_cutoff != 180.f && !has_dir) continue; // undefined normalization: contributes nothing
+            if (l.position.w == 0.f) {
+                const glm::vec3 toward(l.position);
+                if (!(glm::dot(toward, toward) > 0.f)) continue; // no direction: VP undefined
+                float spot = 1.f;
+                if (l.spot_cutoff != 180.f) {
+                    const float cosang = -glm::dot(glm::normalize(toward), glm::normalize(dir));
+                    const float cosc = float(std::cos(double(l.spot_cutoff) * std::numbers::pi / 180.0));
+                    spot = cosang >= cosc ? std::pow(cosang > 0.f ? cosang : 0.f, l.spot_exponent) : 0.f;
+                }
+                std::get<1>(set).emplace_back(toward, a * spot, d * spot, s * spot);
+            } else {
+                const glm::vec3 pos = glm::vec3(l.position) / l.position.w;
+                attenuation att;
+                att.constant = l.constant_attenuation;
+                att.linear = l.linear_attenuation;
+                att.quadratic = l.quadratic_attenuation;
+                std::get<2>(set).emplace_back(pos, has_dir ? dir : glm::vec3(0, 0, -1), l.spot_cutoff, l.spot_exponent,
+                                              a, d, s, att);
+            }
+        }
+        return set;
+    }
+
+    material<rgba_f> build_material(int face) const {
+        const detail::gl_material_state& m = materials_[face];
+        return material<rgba_f>(detail::gl_colour(m.ambient), detail::gl_colour(m.diffuse),
+                                detail::gl_colour(m.specular), m.shininess, detail::gl_colour(m.emission));
+    }
+
+    /// GL's lit colour from the two sums: SINGLE_COLOR clamps c_pri + c_sec; SEPARATE
+    /// clamps each and leaves their sum (<= 2) for the fragment's colour sum clamp.
+    static rgba_f combine(const lit_color<rgba_f>& parts, bool separate) noexcept {
+        if (separate) {
+            rgba_f c = detail::gl_clamp01(parts.primary) + detail::gl_clamp01(parts.secondary);
+            c[3] = detail::gl_clamp01(parts.primary)[3];
+            return c;
+        }
+        rgba_f c = parts.primary + parts.secondary;
+        c[3] = parts.primary[3];
+        return detail::gl_clamp01(c);
+    }
+
+    template <class ViewerT>
+    void light_vertices(const std::vector<glm::vec3>& eye, const std::vector<glm::vec3>& normals,
+                        std::vector<detail::gl_varying>& out) const {
+        const detail::gl_light_set lights = build_lights();
+        const auto front = make_shader(build_material(0), lights, blinn_phong{}, ViewerT{});
+        const bool separate = color_control_ == SEPARATE_SPECULAR_COLOR;
+        for (std::size_t i = 0; i < eye.size(); ++i) {
+            const rgba_f c = combine(front.shade_parts(eye[i], normals[i]), separate);
+            out[i].c[0] = c;
+            out[i].c[1] = c;
+        }
+        if (two_side_) {
+            const auto back = make_shader(build_material(1), lights, blinn_phong{}, ViewerT{});
+            for (std::size_t i = 0; i < eye.size(); ++i)
+                out[i].c[1] = combine(back.shade_parts(eye[i], -normals[i]), separate);
+        }
+    }
+
+    template <class Program>
+    void emit(const Program& program, const raster_options& options, const std::vector<clip_vertex<detail::gl_varying>>& v,
+              std::uint32_t a, std::uint32_t b, std::uint32_t c, int slot) {
+        for (std::uint32_t k : {a, b, c}) {
+            const glm::vec4& p = v[k].position;
+            if (!illum::detail::gl_finite4(&p.x, 4)) return;
+        }
+        const render_target<rgba_f> target{colour_.view(), depth_.view()};
+        dispatch_depth(program, options, v[a], v[b], v[c], slot, target);
+    }
+
+    template <class Program>
+    void dispatch_depth(const Program& program, const raster_options& options, const clip_vertex<detail::gl_varying>& a,
+                        const clip_vertex<detail::gl_varying>& b, const clip_vertex<detail::gl_varying>& c, int slot,
+                        const render_target<rgba_f>& target) {
+        const clamp_overflow clamp{};
+        if (!depth_test_) {
+            // GL: no depth test and no depth write
+            const render_target<rgba_f> colour_only{target.colour, image_view<float>{}};
+            return draw_triangle<depth_always, perspective_correct>(program, options, a, b, c, slot, colour_only, clamp);
+        }
+        switch (depth_func_) {
+        case NEVER: return draw_triangle<depth_never, perspective_correct>(program, options, a, b, c, slot, target, clamp);
+        case LESS: return draw_triangle<depth_less, perspective_correct>(program, options, a, b, c, slot, target, clamp);
+        case EQUAL: return draw_triangle<depth_equal, perspective_correct>(program, options, a, b, c, slot, target, clamp);
+        case LEQUAL: return draw_triangle<depth_lequal, perspective_correct>(program, options, a, b, c, slot, target, clamp);
+        case GREATER: return draw_triangle<depth_greater, perspective_correct>(program, options, a, b, c, slot, target, clamp);
+        case NOTEQUAL: return draw_triangle<depth_notequal, perspective_correct>(program, options, a, b, c, slot, target, clamp);
+        case GEQUAL: return draw_triangle<depth_gequal, perspective_correct>(program, options, a, b, c, slot, target, clamp);
+        default: return draw_triangle<depth_always, perspective_correct>(program, options, a, b, c, slot, target, clamp);
+        }
+    }
+
+    /// Transforms and lights `verts`, then assembles triangles from `order` per `mode`.
+    void draw(enum_type mode, const std::vector<vertex_in>& verts, const std::vector<std::uint32_t>& order) {
+        if (mode < TRIANGLES || verts.empty() || order.size() < 3) return;
+        const std::size_t n = verts.size();
+        const glm::mat4& mv = modelview_.back();
+        const glm::mat4 mvp = projection_.back() * mv;
+        const glm::mat3 normal_matrix = glm::transpose(glm::inverse(glm::mat3(mv)));
+        float rescale = 1.f;
+        if (rescale_normal_ && !normalize_) {
+            // f = 1 / sqrt(m31^2 + m32^2 + m33^2), the third row of the inverse of the upper 3x3
+            const glm::mat3 inv = glm::inverse(glm::mat3(mv));
+            const float len2 = inv[0][2] * inv[0][2] + inv[1][2] * inv[1][2] + inv[2][2] * inv[2][2];
+            rescale = len2 > 0.f ? 1.f / std::sqrt(len2) : 1.f;
+        }
+        std::vector<clip_vertex<detail::gl_varying>> v(n);
+        std::vector<glm::vec3> eye(n), normals(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            const glm::vec4 p = verts[i].position;
+            eye[i] = glm::vec3(mv * p);
+            v[i].position = mvp * p;
+            glm::vec3 nrm = normal_matrix * verts[i].normal;
+            if (normalize_) nrm = safe_normalize(nrm, exact_math{});
+            else nrm *= rescale;
+            normals[i] = nrm;
+        }
+        std::vector<detail::gl_varying> colours(n);
+        if (lighting_) {
+            if (local_viewer_) light_vertices<local_viewer>(eye, normals, colours);
+            else light_vertices<infinite_viewer>(eye, normals, colours);
+        } else {
+            for (std::size_t i = 0; i < n; ++i) {
+                const rgba_f c = detail::gl_clamp01(detail::gl_colour(verts[i].colour));
+                colours[i].c[0] = c;
+                colours[i].c[1] = c;
+            }
+        }
+        for (std::size_t i = 0; i < n; ++i) v[i].varying = colours[i];
+
+        raster_options options;
+        options.view.x = viewport_[0];
+        options.view.y = viewport_[1];
+        options.view.width = viewport_[2];
+        options.view.height = viewport_[3];
+        options.rule = edge_rule::bottom_left;
+        options.front_face = front_face_ == CCW ? winding::ccw : winding::cw;
+        options.cull = !cull_enabled_ ? cull_mode::none
+                       : cull_face_ == BACK ? cull_mode::back
+                       : cull_face_ == FRONT ? cull_mode::front
+                                             : cull_mode::front_and_back;
+        if (shade_model_ == FLAT) {
+            detail::gl_raster_program<true> program;
+            program.two_side = lighting_ && two_side_;
+            assemble(program, options, mode, v, order);
+        } else {
+            detail::gl_raster_program<false> program;
+            program.two_side = lighting_ && two_side_;
+            assemble(program, options, mode, v, order);
+        }
+    }
+
+    /// Primitive assembly with the provoking vertex of Table 2.12 / ARB_provoking_vertex
+    /// (1-based i: independent triangles 3i (last) / 3i-2 (first), strips i+2 / i, fans
+    /// i+2 / i+1, quads 4i / 4i-3, quad strips 2i+2 / 2i-1, polygons vertex 1). Quads are split
+    /// along the diagonal v1-v3 as Mesa does ((v0,v1,v3), (v1,v2,v3)); strip triangles with odd
+    /// index are emitted as (i+1, i, i+2) so all keep the strip's orientation.
+    template <class Program>
+    void assemble(const Program& program, const raster_options& options, enum_type mode,
+                  std::vector<clip_vertex<detail::gl_varying>>& v, const std::vector<std::uint32_t>& o) {
+        const bool last = provoking_ == LAST_VERTEX_CONVENTION;
+        const std::size_t n = o.size();
+        switch (mode) {
+        case TRIANGLES:
+            for (std::size_t i = 0; i + 2 < n; i += 3) emit(program, options, v, o[i], o[i + 1], o[i + 2], last ? 2 : 0);
+            return;
+        case TRIANGLE_STRIP:
+            for (std::size_t i = 0; i + 2 < n; ++i) {
+                if (i % 2 == 0) emit(program, options, v, o[i], o[i + 1], o[i + 2], last ? 2 : 0);
+                else emit(program, options, v, o[i + 1], o[i], o[i + 2], last ? 2 : 1);
+            }
+            return;
+        case TRIANGLE_FAN:
+            for (std::size_t i = 0; i + 2 < n; ++i) emit(program, options, v, o[0], o[i + 1], o[i + 2], last ? 2 : 1);
+            return;
+        case POLYGON:
+            for (std::size_t i = 2; i < n; ++i) emit(program, options, v, o[0], o[i - 1], o[i], 0);
+            return;
+        case QUADS:
+            for (std::size_t i = 0; i + 3 < n; i += 4) quad(program, options, v, o[i], o[i + 1], o[i + 2], o[i + 3], last);
+            return;
+        case QUAD_STRIP:
+            // quad i: v(2i), v(2i+1), v(2i+3), v(2i+2) in polygon order; provoking 2i+2 (last) / 2i-1 (first), 1-based
+            for (std::size_t i = 0; i + 3 < n; i += 2) quad(program, options, v, o[i], o[i + 1], o[i + 3], o[i + 2], last, true);
+            return;
+        default: return;
+        }
+    }
+
+    /// One quad (p0, p1, p2, p3 in polygon order) as (p0,p1,p3), (p1,p2,p3).
+    template <class Program>
+    void quad(const Program& program, const raster_options& options, std::vector<clip_vertex<detail::gl_varying>>& v,
+              std::uint32_t p0, std::uint32_t p1, std::uint32_t p2, std::uint32_t p3, bool last, bool strip = false) {
+        // For QUADS the provoking vertex is p3 (last) or p0 (first). For QUAD_STRIP (polygon
+        // order v(2i), v(2i+1), v(2i+3), v(2i+2)) it is v(2i+3) = p2 (last) or v(2i) = p0 (first).
+        const std::uint32_t provoking = last ? (strip ? p2 : p3) : p0;
+        // The second triangle (p1, p2, p3) may not contain the provoking vertex: for flat
+        // shading its colour is then carried by a copy of p3 whose varying is the provoking one.
+        emit_with_provoking(program, options, v, p0, p1, p3, provoking);
+        emit_with_provoking(program, options, v, p1, p2, p3, provoking);
+    }
+
+    template <class Program>
+    void emit_with_provoking(const Program& program, const raster_options& options,
+                             std::vector<clip_vertex<detail::gl_varying>>& v, std::uint32_t a, std::uint32_t b,
+                             std::uint32_t c, std::uint32_t provoking) {
+        if (provoking == a) return emit(program, options, v, a, b, c, 0);
+        if (provoking == b) return emit(program, options, v, a, b, c, 1);
+        if (provoking == c || !Program::flat) return emit(program, options, v, a, b, c, 2);
+        // flat colour from a vertex outside this triangle: only the flat colour matters, so give
+        // the rasterizer a copy of c carrying the provoking vertex's colours.
+        clip_vertex<detail::gl_varying> copy = v[c];
+        copy.varying = v[provoking].varying;
+        for (std::uint32_t k : {a, b}) {
+            if (!illum::detail::gl_finite4(&v[k].position.x, 4)) return;
+        }
+        if (!illum::detail::gl_finite4(&copy.position.x, 4)) return;
+        const render_target<rgba_f> target{colour_.view(), depth_.view()};
+        dispatch_depth(program, options, v[a], v[b], copy, 2, target);
+    }
+
+    // ---- state
+    enum_type error_ = NO_ERROR;
+    bool in_begin_ = false;
+    enum_type begin_mode_ = TRIANGLES;
+    std::vector<vertex_in> batch_;
+
+    bool lighting_ = false, depth_test_ = false, cull_enabled_ = false, normalize_ = false, rescale_normal_ = false;
+    bool vertex_array_enabled_ = false, normal_array_enabled_ = false;
+    std::array<bool, MaxLights> light_enabled_{};
+    std::array<detail::gl_light_state, MaxLights> lights_{};
+    glm::vec4 scene_ambient_{0.2f, 0.2f, 0.2f, 1};
+    bool local_viewer_ = false, two_side_ = false;
+    enum_type color_control_ = SINGLE_COLOR;
+    std::array<detail::gl_material_state, 2> materials_{};
+
+    enum_type shade_model_ = SMOOTH, provoking_ = LAST_VERTEX_CONVENTION, front_face_ = CCW, cull_face_ = BACK;
+    enum_type depth_func_ = LESS, matrix_mode_ = MODELVIEW;
+    std::vector<glm::mat4> modelview_, projection_;
+    std::array<int, 4> viewport_{};
+    rgba_f clear_colour_ = rgba_f::zero();
+    float clear_depth_ = 1;
+
+    glm::vec4 current_colour_{1, 1, 1, 1};
+    glm::vec3 current_normal_{0, 0, 1};
+    array_source vertex_array_, normal_array_;
+
+    image<rgba_f> colour_;
+    image<float> depth_;
+};
+
+} // namespace illum::gl
