@@ -14,3 +14,13 @@ if(ILLUM_WITH_MESA AND OSMESA_LIB)
 elseif(ILLUM_WITH_MESA)
   message(STATUS "illum: libOSMesa not found, peer_bench not built")
 endif()
+
+# accuracy_report: JSON error figures of every configuration against the exact reference.
+add_executable(accuracy_report ${PROJECT_SOURCE_DIR}/tools/accuracy_report.cpp)
+target_include_directories(accuracy_report PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(accuracy_report PRIVATE illum::illum)
+if(ILLUM_WITH_MESA AND OSMESA_LIB)
+  target_link_libraries(accuracy_report PRIVATE ${OSMESA_LIB})
+  target_compile_definitions(accuracy_report PRIVATE ILLUM_PEER_OSMESA)
+endif()
+illum_project_options(accuracy_report)

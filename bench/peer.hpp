@@ -3,7 +3,10 @@
 // ILLUM_PEER_OSMESA is defined) a Mesa OSMesa/llvmpipe renderer of that scene.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <limits>
 #include <cstdint>
 #include <numbers>
 #include <string>
@@ -13,12 +16,16 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <illum/analytic.hpp>
 #include <illum/color.hpp>
 #include <illum/error.hpp>
+#include <illum/illumination.hpp>
 #include <illum/image.hpp>
 #include <illum/light.hpp>
 #include <illum/material.hpp>
 #include <illum/mesh.hpp>
+#include <illum/overflow.hpp>
+#include <illum/reflection.hpp>
 
 namespace peer {
 
@@ -170,6 +177,124 @@ inline double covered_fraction_estimate(const scene& s, int width, int height) {
     return std::numbers::pi * t * t / (double(width) * height);
 }
 
+// ---------------------------------------------------------------- accuracy
+
+/// A frame to compare: HDR colour (when the renderer keeps it), 8-bit colour and coverage
+/// (1 where the surface was drawn), all row 0 on top.
+struct frame {
+    illum::image<illum::rgb<double>> hdr;
+    illum::image<illum::rgba8> ldr;
+    illum::image<std::uint8_t> coverage;
+    bool has_hdr = false;
+};
+
+/// The reference: the TRUE sphere ray-cast through every pixel centre (illum::ray_cast with
+/// a pinhole camera of the scene's fovy, the same pixel mapping as glm::perspective + GL's
+/// viewport) and shaded per pixel in double with Blinn-Phong, an infinite viewer and exact
+/// math; 8-bit = GL's clamp to [0, 1] then round to nearest. `n_dot_l` (optional out) gets
+/// N.L of the first light at each covered pixel (NaN elsewhere), for the grazing-angle figure.
+inline frame reference(const scene& s, int width, int height, illum::image<double>* n_dot_l = nullptr) {
+    using C = illum::rgb<double>;
+    auto shade = illum::make_shader(s.material<double>(), illum_lights<double>(s), illum::blinn_phong{});
+    frame out;
+    out.hdr = illum::image<C>(width, height);
+    // eye space: the offset cancels exactly in the reference
+    const illum::sphere ball{s.centre(), s.radius()};
+    const illum::pinhole_camera camera{s.fovy_radians()};
+    illum::ray_cast(out.hdr.view(), camera, C::splat(-1), illum::keep_hdr{}, illum::shaded{ball, shade});
+    out.coverage = illum::image<std::uint8_t>(width, height, 0);
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) out.coverage(x, y) = out.hdr(x, y)[0] >= 0 ? 1 : 0;
+    illum::image<C> clamped = out.hdr;
+    clamped.view().for_each([](C& c) { c = illum::clamp_overflow{}.map(c); });
+    out.ldr = illum::to_rgba8(clamped);
+    out.has_hdr = true;
+    if (n_dot_l) {
+        const light_desc first = s.light_list().front();
+        *n_dot_l = illum::image<double>(width, height, std::numeric_limits<double>::quiet_NaN());
+        for (int y = 0; y < height; ++y)
+            for (int x = 0; x < width; ++x) {
+                const glm::dvec3 dir = camera.ray_direction(x, y, width, height);
+                const auto t = ball.hit(glm::dvec3(0), dir);
+                if (!t) continue;
+                const glm::dvec3 p = *t * dir;
+                const glm::dvec3 l = first.position.w == 0 ? glm::dvec3(first.position)
+                                                           : glm::dvec3(first.position) - p;
+                (*n_dot_l)(x, y) = glm::dot(ball.normal_at(p), glm::normalize(l));
+            }
+    }
+    return out;
+}
+
+/// Error of a frame against the reference over the pixels both cover (and `region` selects,
+/// when given). 8-bit figures are in levels of 255 over the R, G, B channels; PSNR = 20
+/// log10(peak / RMSE) with peak 255 (8-bit) or 1 (HDR), reported as 999 when RMSE is 0.
+/// `differing` = fraction of compared pixels with any 8-bit channel different.
+/// HDR figures are NaN when the frame has no HDR values (llvmpipe).
+struct error_stats {
+    std::size_t compared = 0, reference_only = 0, test_only = 0;
+    double max_abs_8bit = 0, rmse_8bit = 0, psnr_8bit = 999, differing = 0;
+    double max_abs_hdr = 0, rmse_hdr = 0, psnr_hdr = 999;
+};
+
+inline double psnr(double peak_value, double rmse) { return rmse > 0 ? 20 * std::log10(peak_value / rmse) : 999; }
+
+inline error_stats compare(const frame& ref, const frame& test, const illum::image<std::uint8_t>* region = nullptr) {
+    illum::detail::require(ref.ldr.width() == test.ldr.width() && ref.ldr.height() == test.ldr.height(),
+                           "peer::compare", "frames must have the same size");
+    error_stats e;
+    double sum8 = 0, sum_hdr = 0;
+    std::size_t differing = 0;
+    for (int y = 0; y < ref.ldr.height(); ++y)
+        for (int x = 0; x < ref.ldr.width(); ++x) {
+            if (region && !(*region)(x, y)) continue;
+            const bool in_ref = ref.coverage(x, y) != 0, in_test = test.coverage(x, y) != 0;
+            if (in_ref != in_test) {
+                ++(in_ref ? e.reference_only : e.test_only);
+                continue;
+            }
+            if (!in_ref) continue;
+            ++e.compared;
+            const illum::rgba8 a = ref.ldr(x, y), b = test.ldr(x, y);
+            const int d[3] = {std::abs(int(a.r) - int(b.r)), std::abs(int(a.g) - int(b.g)), std::abs(int(a.b) - int(b.b))};
+            bool any = false;
+            for (int v : d) {
+                e.max_abs_8bit = std::max(e.max_abs_8bit, double(v));
+                sum8 += double(v) * v;
+                any = any || v != 0;
+            }
+            differing += any ? 1 : 0;
+            if (test.has_hdr)
+                for (int c = 0; c < 3; ++c) {
+                    const double diff = std::abs(ref.hdr(x, y)[std::size_t(c)] - test.hdr(x, y)[std::size_t(c)]);
+                    // a NaN pixel counts as an infinite error
+                    const double dd = diff == diff ? diff : std::numeric_limits<double>::infinity();
+                    e.max_abs_hdr = std::max(e.max_abs_hdr, dd);
+                    sum_hdr += dd * dd;
+                }
+        }
+    const double n = double(e.compared) * 3;
+    if (e.compared > 0) {
+        e.rmse_8bit = std::sqrt(sum8 / n);
+        e.psnr_8bit = psnr(255, e.rmse_8bit);
+        e.differing = double(differing) / double(e.compared);
+        e.rmse_hdr = std::sqrt(sum_hdr / n);
+        e.psnr_hdr = psnr(1, e.rmse_hdr);
+    }
+    if (!test.has_hdr) e.max_abs_hdr = e.rmse_hdr = e.psnr_hdr = std::numeric_limits<double>::quiet_NaN();
+    return e;
+}
+
+/// The mesh of the scene's sphere in WORLD coordinates (float), to be drawn with the
+/// modelview `scene::view()`: a real application's vertex data, so large scales and offsets
+/// lose float precision where they would in practice.
+inline illum::mesh world_mesh(const scene& s, const tessellation& t) {
+    illum::mesh m = uv_sphere(t.stacks, t.slices);
+    const glm::dmat4 model = s.model();
+    for (auto& p : m.positions) p = glm::vec3(model * glm::dvec4(glm::dvec3(p), 1));
+    return m;
+}
+
 } // namespace peer
 
 #if defined(ILLUM_PEER_OSMESA)
@@ -254,8 +379,10 @@ public:
     }
 
     /// Sets camera, material, lights and shading for `s`: depth test LESS, back faces culled,
-    /// GL_NORMALIZE on (the modelview may scale), clear colour black.
-    void configure(const scene& s, gl_mode mode) {
+    /// GL_NORMALIZE on (the modelview may scale), clear colour black. The modelview is
+    /// s.model_view() for the unit-sphere mesh, or s.view() when `world_space_mesh` (a mesh
+    /// from world_mesh()).
+    void configure(const scene& s, gl_mode mode, bool world_space_mesh = false) {
         glMatrixMode(GL_PROJECTION);
         load(s.projection(width_, height_));
         glMatrixMode(GL_MODELVIEW);
@@ -273,7 +400,8 @@ public:
         glMaterialfv(GL_FRONT_AND_BACK, GL_DIFFUSE, &kd.x);
         glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, &ks.x);
         glMaterialfv(GL_FRONT_AND_BACK, GL_EMISSION, &zero.x);
-        glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, float(s.shininess));
+        // GL limits the fixed-function exponent to [0, 128]; the GLSL program takes any
+        glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, float(std::min(s.shininess, 128.0)));
         const glm::vec4 scene_ambient(s.scene_ambient(), 1);
         glLightModelfv(GL_LIGHT_MODEL_AMBIENT, &scene_ambient.x);
         glLightModeli(GL_LIGHT_MODEL_LOCAL_VIEWER, GL_FALSE);
@@ -300,7 +428,7 @@ public:
             glUseProgram(0);
         }
         glMatrixMode(GL_MODELVIEW);
-        load(s.model_view());
+        load(world_space_mesh ? s.view() : s.model_view());
         if (GLenum e = glGetError(); e != GL_NO_ERROR)
             throw std::runtime_error("GL error " + std::to_string(e) + " while configuring the scene");
     }
@@ -329,6 +457,16 @@ public:
             }
         return out;
     }
+    /// The last frame as a peer::frame (8-bit colour and coverage; no HDR).
+    peer::frame result() const {
+        peer::frame f;
+        f.ldr = colour();
+        f.coverage = coverage();
+        f.hdr = illum::image<illum::rgb<double>>(width_, height_);
+        f.has_hdr = false;
+        return f;
+    }
+
     /// Coverage: 1 where the depth buffer was written (depth < the cleared 1.0), row 0 on top.
     illum::image<std::uint8_t> coverage() const {
         GLint w = 0, h = 0, bytes = 0;
@@ -460,3 +598,79 @@ private:
 
 } // namespace peer
 #endif
+
+// ---------------------------------------------------------------- systems under test
+
+#include <cstdio>
+
+namespace peer {
+
+/// "1e-04" style short number for variant names.
+inline std::string format_number(double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", x);
+    return buf;
+}
+
+struct config;
+
+/// illum's configurations (filled in once the renderer exists).
+template <class F>
+void illum_systems(const scene&, const illum::mesh&, int, int, F&&) {}
+
+/// One renderer configuration the accuracy harness measures.
+struct config {
+    std::string system;       // "llvmpipe" or "illum"
+    std::string name;         // the name its benchmark carries (gl_smooth, phong_float_exact, ...)
+    std::string interpolator; // flat, gouraud, phong
+    std::string precision;    // float, double
+    std::string math;         // math policy (llvmpipe: "gl")
+};
+
+/// Every renderer configuration available in this build, rendering a scene at width x height:
+/// llvmpipe's three modes (when built with ILLUM_PEER_OSMESA) and illum's configurations
+/// (see illum_configs below).
+class systems {
+public:
+    systems(int width, int height) : width_(width), height_(height)
+#if defined(ILLUM_PEER_OSMESA)
+        , gl_(width, height)
+#endif
+    {
+    }
+
+    std::vector<std::string> descriptions() const {
+        std::vector<std::string> d;
+#if defined(ILLUM_PEER_OSMESA)
+        d.push_back("llvmpipe: " + osmesa_renderer::renderer_name());
+#endif
+        d.push_back("illum");
+        return d;
+    }
+
+    /// Renders `s` with the sphere tessellated as `t` (world-space mesh) in every configuration
+    /// and calls f(config, frame) for each.
+    template <class F>
+    void for_each(const scene& s, const tessellation& t, F&& f) {
+        const illum::mesh m = world_mesh(s, t);
+#if defined(ILLUM_PEER_OSMESA)
+        gl_.upload(m);
+        for (gl_mode mode : {gl_mode::flat, gl_mode::smooth, gl_mode::glsl_blinn_phong}) {
+            if (mode != gl_mode::glsl_blinn_phong && s.shininess > 128) continue; // not expressible in GL
+            gl_.configure(s, mode, true);
+            gl_.frame();
+            const char* interp = mode == gl_mode::flat ? "flat" : mode == gl_mode::smooth ? "gouraud" : "phong";
+            f(config{"llvmpipe", name(mode), interp, "float", "gl"}, gl_.result());
+        }
+#endif
+        illum_systems(s, m, width_, height_, f);
+    }
+
+private:
+    int width_, height_;
+#if defined(ILLUM_PEER_OSMESA)
+    osmesa_renderer gl_;
+#endif
+};
+
+} // namespace peer
