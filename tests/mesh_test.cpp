@@ -1,0 +1,104 @@
+// Tests of mesh.hpp: validation, polygon fan splitting, edge topology and measurements.
+#include <illum/mesh.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <cstdint>
+#include <vector>
+
+using namespace illum;
+
+namespace {
+// unit cube corners, bit 0 = x, bit 1 = y, bit 2 = z
+std::vector<glm::vec3> cube_corners() {
+    std::vector<glm::vec3> p;
+    for (int i = 0; i < 8; ++i) p.emplace_back(float(i & 1), float((i >> 1) & 1), float((i >> 2) & 1));
+    return p;
+}
+// the six faces as quads, CCW seen from outside
+const std::vector<std::uint32_t> cube_quads{0, 2, 3, 1, 4, 5, 7, 6, 0, 1, 5, 4, 2, 6, 7, 3, 0, 4, 6, 2, 1, 3, 7, 5};
+} // namespace
+
+TEST_CASE("mesh::validate keeps its rules", "[mesh]") {
+    mesh m;
+    m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    m.indices = {0, 1, 2};
+    CHECK_NOTHROW(m.validate());
+    m.indices = {0, 1, 3};
+    CHECK_THROWS_AS(m.validate(), invalid_parameter);
+    m.indices = {0, 1};
+    CHECK_THROWS_AS(m.validate(), invalid_parameter);
+}
+
+TEST_CASE("triangulate_polygons splits polygons into fans keeping the winding", "[mesh]") {
+    // a triangle, a quad and a pentagon
+    std::vector<glm::vec3> p(8, glm::vec3(0));
+    const std::vector<std::uint32_t> sizes{3, 4, 5};
+    const std::vector<std::uint32_t> idx{0, 1, 2, 3, 4, 5, 6, 7, 6, 5, 4, 3};
+    const mesh m = triangulate_polygons(p, sizes, idx);
+    // (k - 2) triangles per face: 1 + 2 + 3
+    REQUIRE(m.triangle_count() == 6);
+    const std::vector<std::uint32_t> expected{0, 1, 2, 3, 4, 5, 3, 5, 6, 7, 6, 5, 7, 5, 4, 7, 4, 3};
+    CHECK(m.indices == expected);
+    CHECK(m.normals.empty());
+}
+
+TEST_CASE("triangulate_polygons rejects bad input naming the parameter", "[mesh]") {
+    const std::vector<glm::vec3> p(4, glm::vec3(0));
+    const std::vector<std::uint32_t> idx{0, 1, 2, 3};
+    const std::vector<std::uint32_t> two{2, 2};
+    const std::vector<std::uint32_t> three{3};
+    const std::vector<std::uint32_t> four{4};
+    const std::vector<std::uint32_t> bad_idx{0, 1, 4};
+    CHECK_THROWS_WITH(triangulate_polygons(p, two, idx), Catch::Contains("face_sizes"));
+    CHECK_THROWS_WITH(triangulate_polygons(p, three, idx), Catch::Contains("sum"));
+    CHECK_THROWS_WITH(triangulate_polygons(p, three, bad_idx), Catch::Contains("polygon_indices"));
+    CHECK_NOTHROW(triangulate_polygons(p, four, idx));
+}
+
+TEST_CASE("a quad cube is closed, consistently wound and encloses volume 1", "[mesh]") {
+    const std::vector<std::uint32_t> sizes(6, 4);
+    const mesh m = triangulate_polygons(cube_corners(), sizes, cube_quads);
+    REQUIRE(m.triangle_count() == 12);
+    const edge_statistics e = compute_edge_statistics(m);
+    // E = V + F - 2 = 8 + 12 - 2 (12 cube edges + 6 diagonals)
+    CHECK(e.edges == 18);
+    CHECK(e.boundary_edges == 0);
+    CHECK(e.non_manifold_edges == 0);
+    CHECK(e.inconsistent_edges == 0);
+    CHECK(e.watertight());
+    // the corners are exact in float, so the volume and area are exact
+    CHECK(signed_volume(m) == 1.0);
+    CHECK(surface_area(m) == 6.0);
+
+    // flipping one triangle breaks consistency but not closedness
+    mesh flipped = m;
+    std::swap(flipped.indices[1], flipped.indices[2]);
+    const edge_statistics f = compute_edge_statistics(flipped);
+    CHECK(f.closed());
+    CHECK_FALSE(f.watertight());
+    CHECK(f.inconsistent_edges == 3);
+
+    // reversing every triangle negates the volume
+    mesh inside_out = m;
+    for (std::size_t t = 0; t < inside_out.triangle_count(); ++t)
+        std::swap(inside_out.indices[3 * t + 1], inside_out.indices[3 * t + 2]);
+    CHECK(signed_volume(inside_out) == -1.0);
+    CHECK(compute_edge_statistics(inside_out).watertight());
+}
+
+TEST_CASE("edge statistics see holes and fins", "[mesh]") {
+    mesh m;
+    m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}};
+    m.indices = {0, 1, 2};
+    edge_statistics e = compute_edge_statistics(m);
+    CHECK(e.edges == 3);
+    CHECK(e.boundary_edges == 3);
+    CHECK_FALSE(e.closed());
+    // three triangles on edge (0, 1): a fin
+    m.indices = {0, 1, 2, 1, 0, 3, 0, 1, 4};
+    e = compute_edge_statistics(m);
+    CHECK(e.non_manifold_edges == 1);
+    CHECK(e.boundary_edges == 6);
+    CHECK(e.edges == 7);
+}
