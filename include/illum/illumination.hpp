@@ -5,6 +5,7 @@
 
 #include <concepts>
 #include <cstddef>
+#include <limits>
 #include <ranges>
 #include <span>
 #include <tuple>
@@ -98,14 +99,26 @@ struct bound_light {
 };
 
 namespace detail {
+/// k * I per channel, saturated at the largest finite value: an overflowing product would be
+/// Inf, and Inf times a zero weight (N.L <= 0) is NaN.
+template <class C>
+constexpr C finite_product(const C& k, const C& intensity) noexcept {
+    using T = typename C::value_type;
+    C r = k * intensity;
+    for (std::size_t i = 0; i < C::channels; ++i)
+        r[i] = r[i] < std::numeric_limits<T>::max() ? r[i] : std::numeric_limits<T>::max();
+    return r;
+}
+
 template <class C, class L>
 bound_light<L, C> bind_light(const L& l, const material<C>& m) {
     static_assert(std::is_same_v<typename L::colour_type, C>,
                   "a light's colour type must match the material's colour type");
     if constexpr (L::directional)
-        return {l, l.ambient * m.ambient(), l.diffuse * m.diffuse(), l.specular * m.specular()};
+        return {l, finite_product(l.ambient, m.ambient()), finite_product(l.diffuse, m.diffuse()),
+                finite_product(l.specular, m.specular())};
     else
-        return {l, l.ambient * m.ambient(), C::zero(), C::zero()};
+        return {l, finite_product(l.ambient, m.ambient()), C::zero(), C::zero()};
 }
 
 template <class C, class E>

@@ -27,7 +27,9 @@ struct incidence {
 
 /// Distance attenuation 1 / (k0 + k1 d + k2 d^2) (OpenGL 2.14.1). Each k >= 0 and finite,
 /// not all zero. The denominator is floored at 1e-30 so a light at the shaded point with
-/// k0 = 0 gives a large finite factor, not Inf.
+/// k0 = 0 gives a large finite factor, not Inf. A term k d or k d^2 that is NaN (k = 0 times
+/// an infinite distance, or a NaN distance) counts as 0, so an overflowing distance gives
+/// the limit 1/k0 (or 0 when k1 or k2 > 0), not the floor.
 struct attenuation {
     float constant = 1, linear = 0, quadratic = 0;
 
@@ -44,7 +46,8 @@ struct attenuation {
     template <class S>
     constexpr S operator()(S distance) const noexcept {
         using E = element_t<S>;
-        const S denom = S(E(constant)) + distance * (S(E(linear)) + distance * S(E(quadratic)));
+        const S denom = S(E(constant)) + positive_part(S(E(linear)) * distance) +
+                        positive_part(S(E(quadratic)) * (distance * distance));
         return S(E(1)) / max(denom, S(E(1e-30)));
     }
 };
@@ -98,7 +101,7 @@ struct directional_light {
     constexpr directional_light(const glm::vec3& toward_light, const C& i_a, const C& i_d, const C& i_s)
         : ambient(i_a), diffuse(i_d), specular(i_s) {
         detail::check_point(toward_light, "directional_light", "direction must be finite");
-        detail::require(glm::dot(toward_light, toward_light) > 0, "directional_light",
+        detail::require(glm::dot(glm::dvec3(toward_light), glm::dvec3(toward_light)) > 0, "directional_light",
                         "direction must have non-zero length");
         direction_ = glm::normalize(glm::dvec3(toward_light));
         detail::intensities<C>{i_a, i_d, i_s}.check("directional_light");
@@ -158,7 +161,8 @@ private:
 };
 
 /// Spot light: a point light emitting within a cone about `direction` (from the light
-/// outward). spot = (-L . s)^exponent inside the cone (-L . s >= cos cutoff), 0 outside;
+/// outward). spot = (-L . s)^exponent inside the cone (-L . s >= cos cutoff, the base clamped
+/// to [0, 1]), 0 outside;
 /// cutoff 180 disables the cone (spot = 1, OpenGL). cutoff in [0, 90] or exactly 180
 /// degrees; exponent finite and >= 0 (OpenGL limits it to 128; this API does not).
 template <Colour C>
@@ -211,7 +215,8 @@ struct spot_light {
         const vec3<S> s(S(E(direction_.x)), S(E(direction_.y)), S(E(direction_.z)));
         const S cos_angle = -dot3(l, s);
         const auto inside = S(E(cos_cutoff_)) <= cos_angle;
-        const S spot = select(inside, S(math.pow(positive_part(cos_angle), S(E(effective_exponent_)))), S(E(0)));
+        const S base = min(positive_part(cos_angle), S(E(1)));
+        const S spot = select(inside, S(math.pow(base, S(E(effective_exponent_)))), S(E(0)));
         if (att_.is_none()) return {l, spot};
         return {l, spot * att_(dot3(l, to_light))};
     }

@@ -55,8 +55,9 @@ constexpr V safe_normalize(const V& v, const Math& math) noexcept {
     const V w = scale * v;
     const S len2 = dot3(w, w);
     const auto ok = S(E(0)) < len2 && len2 < S(std::numeric_limits<E>::infinity());
-    const S inv = select(ok, math.rsqrt(select(ok, len2, S(E(1)))), S(E(0)));
-    return inv * w;
+    const S inv = math.rsqrt(select(ok, len2, S(E(1))));
+    // Select per component: 0 * NaN (or 0 * Inf) would be NaN, not the promised zero vector.
+    return V(select(ok, inv * w.x, S(E(0))), select(ok, inv * w.y, S(E(0))), select(ok, inv * w.z, S(E(0))));
 }
 
 } // namespace illum

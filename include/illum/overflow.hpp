@@ -68,9 +68,11 @@ struct divide_by_peak {
             top = p > top ? p : top;
         });
         if (!(top > T(0)) || (!always && !(top > T(maximum)))) return;
-        const T scale = T(maximum) / top;
+        // (c / top) * maximum, not c * (maximum / top): c / top <= 1 exactly, so the brightest
+        // channel ends at exactly `maximum` and none above it (and a denormal peak cannot make
+        // the scale Inf).
         view.for_each([&](C& c) {
-            for (std::size_t i = 0; i < C::lit_channels; ++i) c[i] = c[i] * scale;
+            for (std::size_t i = 0; i < C::lit_channels; ++i) c[i] = c[i] / top * T(maximum);
         });
     }
 };
@@ -121,22 +123,35 @@ C max_intensity(const material<C>& m, const Lights& lights) {
 /// The seed's first remedy, "adjust the material": scales e, k_a, k_d and k_s by one factor
 /// so that max_intensity(result, lights) <= maximum on every lit channel. Returns `m`
 /// unchanged when it cannot overflow. Throws invalid_parameter when the bound is infinite
-/// (a positional light with k0 = 0 has no finite maximum).
+/// (a positional light with k0 = 0 has no finite maximum) or `maximum` is not finite and > 0.
+/// The factor is shrunk by a few ulps when rounding would leave the bound just above `maximum`.
 template <Colour C, LightSet Lights>
 material<C> adjust_material(const material<C>& m, const Lights& lights, typename C::value_type maximum = 1) {
     using T = typename C::value_type;
+    detail::require(maximum > 0 && maximum <= std::numeric_limits<T>::max(), "adjust_material",
+                    "maximum must be finite and > 0");
     const C bound = max_intensity(m, lights);
     const T top = peak(bound);
     detail::require(top <= std::numeric_limits<T>::max(), "adjust_material",
                     "the light set has no finite maximum intensity (a positional light with k0 = 0)");
     if (!(top > maximum)) return m;
-    const T s = maximum / top;
+    T s = maximum / top;
     auto scaled = [&](C c) {
         for (std::size_t i = 0; i < C::lit_channels; ++i) c[i] = c[i] * s;
         return c;
     };
-    return material<C>(scaled(m.ambient()), scaled(m.diffuse()), scaled(m.specular()), m.shininess(),
-                       scaled(m.emission()));
+    auto make = [&] {
+        return material<C>(scaled(m.ambient()), scaled(m.diffuse()), scaled(m.specular()), m.shininess(),
+                           scaled(m.emission()));
+    };
+    material<C> result = make();
+    // Rounding in the products and sums can leave the bound an ulp or so above `maximum`.
+    const T first = s;
+    for (T shrink = std::numeric_limits<T>::epsilon(); peak(max_intensity(result, lights)) > maximum; shrink *= 2) {
+        s = shrink < T(1) ? first * (T(1) - shrink) : T(0);
+        result = make();
+    }
+    return result;
 }
 
 } // namespace illum

@@ -42,7 +42,8 @@ struct lambert {
     static constexpr bool reflects_specular = false;
 };
 
-/// Phong (1975, seed item 4): specular (R.V)^n with R = 2 (N.L) N - L, R.V clamped to 0.
+/// Phong (1975, seed item 4): specular (R.V)^n with R = 2 (N.L) N - L, R.V clamped to [0, 1]
+/// (the domain of MathPolicy::pow: a non-unit normal cannot raise a base above 1 to a huge n).
 struct phong {
     static constexpr bool reflects_ambient = true;
     static constexpr bool reflects_diffuse = true;
@@ -52,11 +53,13 @@ struct phong {
     constexpr scalar_of<V> specular_term(const V& normal, const V& light_vector, const V& view_vector,
                                          scalar_of<V> shininess, const Math& math) const noexcept {
         const V reflected = reflect_about(light_vector, normal);
-        return math.pow(positive_part(dot3(reflected, view_vector)), shininess);
+        using S = scalar_of<V>;
+        return math.pow(min(positive_part(dot3(reflected, view_vector)), S(element_t<S>(1))), shininess);
     }
 };
 
-/// Blinn-Phong, what OpenGL's fixed function uses: (N.H)^n with H = normalize(L + V).
+/// Blinn-Phong, what OpenGL's fixed function uses: (N.H)^n with H = normalize(L + V), N.H
+/// clamped to [0, 1].
 struct blinn_phong {
     static constexpr bool reflects_ambient = true;
     static constexpr bool reflects_diffuse = true;
@@ -66,7 +69,8 @@ struct blinn_phong {
     constexpr scalar_of<V> specular_term(const V& normal, const V& light_vector, const V& view_vector,
                                          scalar_of<V> shininess, const Math& math) const noexcept {
         const V half_vector = safe_normalize(light_vector + view_vector, math);
-        return math.pow(positive_part(dot3(normal, half_vector)), shininess);
+        using S = scalar_of<V>;
+        return math.pow(min(positive_part(dot3(normal, half_vector)), S(element_t<S>(1))), shininess);
     }
 };
 
