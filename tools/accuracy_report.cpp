@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
     const std::vector<peer::tessellation> tess = quick ? std::vector<peer::tessellation>{peer::tess_20k}
                                                        : std::vector<peer::tessellation>{peer::tess_2k, peer::tess_20k,
                                                                                          peer::tess_200k};
-    for (auto lights : {peer::light_setup::dir1, peer::light_setup::mix8}) {
+    for (auto lights : {peer::light_setup::dir1, peer::light_setup::point1, peer::light_setup::mix8}) {
         peer::scene s;
         s.lights = lights;
         illum::image<double> n_dot_l;

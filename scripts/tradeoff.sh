@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# One command for the speed/accuracy report: builds the peer (Mesa llvmpipe via OSMesa), illum's
+# frame benchmarks and the accuracy tool in Release, runs them (llvmpipe at 1 and 2 threads,
+# Google Benchmark JSON), and writes docs/tradeoff.md and docs/tradeoff.svg (scripts/tradeoff.py).
+# Takes about 5-10 minutes on 2 cores. Environment: BUILD_DIR (default build/tradeoff),
+# JOBS (default 2), MIN_TIME (benchmark seconds per repetition, default 0.2), QUICK=1 (smaller run).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${BUILD_DIR:-build/tradeoff}
+jobs=${JOBS:-2}
+min_time=${MIN_TIME:-0.2}
+out=$build/tradeoff
+mkdir -p "$out" docs
+
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DILLUM_BUILD_BENCHMARKS=ON -DILLUM_BUILD_TESTS=OFF \
+      -DILLUM_BUILD_EXAMPLES=OFF -DILLUM_WITH_MESA=ON > "$out/cmake.log"
+targets="peer_bench accuracy_report"
+if cmake --build "$build" --target help | grep -q '\btrade_bench\b'; then targets="$targets trade_bench"; fi
+cmake --build "$build" --target $targets -j "$jobs"
+
+export MESA_SHADER_CACHE_DISABLE=true
+bench_args=(--benchmark_format=json --benchmark_min_time="$min_time" --benchmark_repetitions=3
+            --benchmark_report_aggregates_only=true)
+quick_args=()
+filter=.
+if [[ "${QUICK:-0}" == 1 ]]; then quick_args=(--quick); filter='1920x1080'; fi
+
+echo "== accuracy" >&2
+"$build/bench/accuracy_report" "${quick_args[@]}" > "$out/accuracy.json"
+
+# llvmpipe reads LP_NUM_THREADS once, at the first context: one process per thread count.
+# peer_bench raises glibc's malloc trim/mmap thresholds itself (mallopt); --peer_default_malloc
+# keeps the defaults, measured once on the 1080p scenes to show what they cost.
+for threads in 1 2; do
+  echo "== llvmpipe, LP_NUM_THREADS=$threads" >&2
+  LP_NUM_THREADS=$threads "$build/bench/peer_bench" "${bench_args[@]}" --benchmark_filter="$filter" \
+    > "$out/peer_t$threads.json"
+done
+echo "== llvmpipe, glibc default malloc" >&2
+LP_NUM_THREADS=2 "$build/bench/peer_bench" --peer_default_malloc "${bench_args[@]}" \
+  --benchmark_filter='1920x1080/(clear_only|uv200k/(dir1|mix8)/(gl_smooth|glsl_blinn_phong))' > "$out/peer_default_malloc.json"
+
+illum_json=""
+if [[ -x "$build/bench/trade_bench" ]]; then
+  echo "== illum" >&2
+  "$build/bench/trade_bench" "${bench_args[@]}" --benchmark_filter="$filter" > "$out/illum.json"
+  illum_json="$out/illum.json"
+fi
+
+compiler=$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$build/CMakeCache.txt")
+compiler_version="$("$compiler" --version | head -n 1) (-O3 -DNDEBUG, CMake Release)"
+python3 scripts/tradeoff.py --accuracy "$out/accuracy.json" --peer1 "$out/peer_t1.json" --peer2 "$out/peer_t2.json" \
+  --peer-default-malloc "$out/peer_default_malloc.json" ${illum_json:+--illum "$illum_json"} \
+  --compiler "$compiler_version" --command "scripts/tradeoff.sh" \
+  --out-md docs/tradeoff.md --out-svg docs/tradeoff.svg
+echo "wrote docs/tradeoff.md and docs/tradeoff.svg" >&2
