@@ -9,6 +9,7 @@
 #include <limits>
 #include <cstdint>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -19,6 +20,7 @@
 #include <illum/analytic.hpp>
 #include <illum/color.hpp>
 #include <illum/error.hpp>
+#include <illum/gl.hpp>
 #include <illum/illumination.hpp>
 #include <illum/image.hpp>
 #include <illum/light.hpp>
@@ -614,9 +616,84 @@ inline std::string format_number(double x) {
 
 struct config;
 
-/// illum's configurations (filled in once the renderer exists).
+/// illum's OpenGL 1.x facade set up as osmesa_renderer::configure sets up llvmpipe (same
+/// camera, material, lights; depth LESS, back faces culled, NORMALIZE on), with vertex arrays
+/// pointing into `m` (which must outlive the draws). The modelview is s.view() for a
+/// world-space mesh (world_mesh()) or s.model_view() for the unit sphere.
+template <std::size_t MaxLights>
+void configure_facade(illum::gl::context<MaxLights>& gl, const scene& s, bool flat, const illum::mesh& m,
+                      bool world_space_mesh) {
+    namespace g = illum::gl;
+    auto load = [&](const glm::dmat4& matrix) {
+        const glm::mat4 f(matrix);
+        gl.load_matrixf(&f[0][0]);
+    };
+    gl.matrix_mode(g::PROJECTION);
+    load(s.projection(gl.width(), gl.height()));
+    gl.matrix_mode(g::MODELVIEW);
+    gl.load_identity();
+    gl.enable(g::DEPTH_TEST);
+    gl.depth_func(g::LESS);
+    gl.enable(g::CULL_FACE);
+    gl.cull_face(g::BACK);
+    gl.enable(g::NORMALIZE);
+    gl.clear_color(0, 0, 0, 0);
+    gl.clear_depth(1);
+    const glm::vec4 ka(s.ambient_k(), 1), kd(s.diffuse_k(), 1), ks(s.specular_k(), 1), zero(0, 0, 0, 1);
+    gl.materialfv(g::FRONT_AND_BACK, g::AMBIENT, &ka.x);
+    gl.materialfv(g::FRONT_AND_BACK, g::DIFFUSE, &kd.x);
+    gl.materialfv(g::FRONT_AND_BACK, g::SPECULAR, &ks.x);
+    gl.materialfv(g::FRONT_AND_BACK, g::EMISSION, &zero.x);
+    gl.materialf(g::FRONT_AND_BACK, g::SHININESS, float(std::min(s.shininess, 128.0)));
+    const glm::vec4 scene_ambient(s.scene_ambient(), 1);
+    gl.light_modelfv(g::LIGHT_MODEL_AMBIENT, &scene_ambient.x);
+    const auto lights = s.light_list();
+    for (std::size_t i = 0; i < MaxLights; ++i) gl.disable(g::enum_type(g::LIGHT0 + i));
+    for (std::size_t i = 0; i < lights.size() && i < MaxLights; ++i) {
+        const auto id = g::enum_type(g::LIGHT0 + i);
+        const glm::vec4 intensity(lights[i].intensity, 1);
+        gl.lightfv(id, g::AMBIENT, &zero.x);
+        gl.lightfv(id, g::DIFFUSE, &intensity.x);
+        gl.lightfv(id, g::SPECULAR, &intensity.x);
+        gl.lightfv(id, g::POSITION, &lights[i].position.x);
+        gl.lightf(id, g::CONSTANT_ATTENUATION, lights[i].attenuation.x);
+        gl.lightf(id, g::LINEAR_ATTENUATION, lights[i].attenuation.y);
+        gl.lightf(id, g::QUADRATIC_ATTENUATION, lights[i].attenuation.z);
+        gl.enable(id);
+    }
+    gl.enable(g::LIGHTING);
+    gl.shade_model(flat ? g::FLAT : g::SMOOTH);
+    load(world_space_mesh ? s.view() : s.model_view());
+    gl.enable_client_state(g::VERTEX_ARRAY);
+    gl.enable_client_state(g::NORMAL_ARRAY);
+    gl.vertex_pointer(3, g::FLOAT, 0, m.positions.data());
+    gl.normal_pointer(g::FLOAT, 0, m.normals.data());
+    if (gl.get_error() != g::NO_ERROR) throw std::runtime_error("illum::gl error while configuring the scene");
+}
+
+/// One frame of the facade: clear colour and depth, draw the mesh's triangles.
+template <std::size_t MaxLights>
+void facade_frame(illum::gl::context<MaxLights>& gl, const illum::mesh& m) {
+    gl.clear(illum::gl::COLOR_BUFFER_BIT | illum::gl::DEPTH_BUFFER_BIT);
+    gl.draw_elements(illum::gl::TRIANGLES, int(m.indices.size()), illum::gl::UNSIGNED_INT, m.indices.data());
+}
+
+/// The facade's last frame as a peer::frame (its colours are clamped as GL's: no HDR).
+template <std::size_t MaxLights>
+frame facade_result(const illum::gl::context<MaxLights>& gl) {
+    frame f;
+    f.ldr = illum::to_rgba8(gl.colour_buffer());
+    f.coverage = illum::image<std::uint8_t>(gl.width(), gl.height(), 0);
+    for (int y = 0; y < gl.height(); ++y)
+        for (int x = 0; x < gl.width(); ++x) f.coverage(x, y) = gl.depth_buffer()(x, y) < 1.f ? 1 : 0;
+    f.hdr = illum::image<illum::rgb<double>>(gl.width(), gl.height());
+    f.has_hdr = false;
+    return f;
+}
+
+/// illum's configurations: the GL facade (flat, gouraud) and, when it exists, the renderer.
 template <class F>
-void illum_systems(const scene&, const illum::mesh&, int, int, F&&) {}
+void illum_systems(const scene& s, const illum::mesh& m, int width, int height, F&& f);
 
 /// One renderer configuration the accuracy harness measures.
 struct config {
@@ -672,5 +749,21 @@ private:
     osmesa_renderer gl_;
 #endif
 };
+
+} // namespace peer
+
+namespace peer {
+
+template <class F>
+void illum_systems(const scene& s, const illum::mesh& m, int width, int height, F&& f) {
+    illum::gl::context<8> gl(width, height);
+    for (bool flat : {true, false}) {
+        if (s.shininess > 128) continue; // GL's limit, kept by the facade
+        configure_facade(gl, s, flat, m, true);
+        facade_frame(gl, m);
+        f(config{"illum", flat ? "flat_gl_facade" : "gouraud_gl_facade", flat ? "flat" : "gouraud", "float", "gl"},
+          facade_result(gl));
+    }
+}
 
 } // namespace peer
