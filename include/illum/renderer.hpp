@@ -1,0 +1,157 @@
+// renderer<...>: one class template over every policy (colour, shading model, reflection model, lights, overflow, viewer, math, interpolation, depth test) that draws meshes into render targets.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/mat4x4.hpp>
+#include <glm/matrix.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "color.hpp"
+#include "error.hpp"
+#include "illumination.hpp"
+#include "interpolate.hpp"
+#include "light.hpp"
+#include "material.hpp"
+#include "math.hpp"
+#include "mesh.hpp"
+#include "overflow.hpp"
+#include "raster.hpp"
+#include "reflection.hpp"
+
+namespace illum {
+
+/// The shader type make_shader() returns for these policies.
+template <Colour C, class Lights, class Model, class ViewerT, class Math>
+using shader_for_t = decltype(make_shader(std::declval<const material<C>&>(), std::declval<const Lights&>(),
+                                          std::declval<Model>(), std::declval<ViewerT>(), std::declval<Math>()));
+
+namespace detail {
+/// Lazily names the shader type only once the light set, model, viewer and math are known to
+/// be valid, so a bad policy fails on its own concept rather than inside make_shader.
+template <class I, Colour C, class Lights, class Model, class ViewerT, class Math>
+concept interpolator_for_policies = Interpolator<I, shader_for_t<C, Lights, Model, ViewerT, Math>>;
+
+inline bool finite_matrix(const glm::mat4& m) noexcept {
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r)
+            if (!is_finite(m[c][r])) return false;
+    return true;
+}
+} // namespace detail
+
+/// Draws meshes with the seed's illumination equation under a chosen set of policies:
+/// colour C, shading model Interp (flat / Gouraud / Phong / user Interpolator), reflection
+/// Model, light set Lights (in EYE space), Overflow policy, viewer, math policy, screen
+/// interpolation (perspective_correct / screen_linear) and depth test. `renderer<>` is a
+/// Gouraud, Blinn-Phong, one ambient + one directional light, clamping renderer of rgb_f.
+/// Example:
+///   renderer<> r(std::tuple{ambient_light<rgb_f>{rgb_f::gray_level(0.2f)},
+///                           directional_light<rgb_f>{{0, 0, 1}, rgb_f::gray_level(1)}});
+///   r.options().view = {0, 0, 640, 480};
+///   r.draw({img.view(), depth.view()}, sphere, material<rgb_f>{}, view_matrix, projection);
+template <Colour C = rgb_f, class Interp = gouraud_shading, class Model = blinn_phong,
+          class Lights = std::tuple<ambient_light<C>, directional_light<C>>, class Overflow = clamp_overflow,
+          class ViewerT = infinite_viewer, class Math = exact_math, class ScreenInterpolation = perspective_correct,
+          class Depth = depth_less>
+    requires LightSet<Lights> && ReflectionModel<Model> && Viewer<ViewerT> && MathPolicy<Math> &&
+             OverflowPolicy<Overflow, C> && Interpolation<ScreenInterpolation> && DepthTest<Depth> &&
+             detail::interpolator_for_policies<Interp, C, Lights, Model, ViewerT, Math>
+class renderer {
+public:
+    using colour_type = C;
+    using interpolator_type = Interp;
+    using lights_type = Lights;
+    using shader_type = shader_for_t<C, Lights, Model, ViewerT, Math>;
+    using varying_type = interpolator_varying_t<Interp, shader_type>;
+
+    /// `lights_in_eye_space`: positions and directions already transformed by the view matrix.
+    explicit renderer(Lights lights_in_eye_space, Model model = {}, ViewerT viewer = {}, Math math = {},
+                      Overflow overflow = {}, Interp interpolator = {})
+        : lights_(std::move(lights_in_eye_space)), model_(model), viewer_(viewer), math_(math), overflow_(overflow),
+          interpolator_(interpolator) {}
+
+    raster_options& options() noexcept { return options_; }
+    const raster_options& options() const noexcept { return options_; }
+    const Lights& lights() const noexcept { return lights_; }
+    Lights& lights() noexcept { return lights_; }
+
+    /// Draws mesh `m` with material `mat`: positions go to eye space by `model_view`, normals
+    /// by the inverse transpose of its upper 3x3 (then renormalised), clip space by
+    /// `projection`; the interpolator shades, the rasterizer fills `target`, colours pass
+    /// through the overflow policy's map(). Throws invalid_parameter (before any pixel is
+    /// written) when the mesh fails mesh::validate(), the interpolator needs normals the mesh
+    /// lacks, a matrix is not finite or model_view's 3x3 is singular, or the options are bad.
+    void draw(render_target<C> target, const mesh& m, const material<C>& mat, const glm::mat4& model_view,
+              const glm::mat4& projection) const {
+        m.validate();
+        detail::require(!uses_vertex_normals_v<Interp> || m.normals.size() == m.positions.size(), "renderer::draw",
+                        "this shading model needs one normal per position (mesh.normals is empty)");
+        detail::require(detail::finite_matrix(model_view) && detail::finite_matrix(projection), "renderer::draw",
+                        "model_view and projection must be finite");
+        const glm::mat3 upper(model_view);
+        const float det = glm::determinant(upper);
+        detail::require(det != 0 && detail::is_finite(det), "renderer::draw",
+                        "model_view's upper 3x3 must be invertible (normals use its inverse transpose)");
+        detail::validate_options(options_, target.colour.width(), target.colour.height(), "renderer::draw");
+        detail::validate_target(target, "renderer::draw");
+        if (target.colour.empty() || m.indices.empty()) return;
+
+        const shader_type shader = make_shader(mat, lights_, model_, viewer_, math_);
+        const glm::mat3 normal_matrix = glm::transpose(glm::inverse(upper));
+
+        const std::size_t n = m.positions.size();
+        std::vector<glm::vec3> eye_positions(n);
+        std::vector<clip_vertex<varying_type>> vertices(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            const glm::vec4 eye = model_view * glm::vec4(m.positions[i], 1.0f);
+            eye_positions[i] = glm::vec3(eye);
+            glm::vec3 normal{0, 0, 0};
+            if (!m.normals.empty()) normal = safe_normalize(normal_matrix * m.normals[i], exact_math{});
+            vertices[i].position = projection * eye;
+            vertices[i].varying = interpolator_.vertex(shader, eye_vertex{eye_positions[i], normal});
+        }
+
+        const detail::raster_context ctx =
+            detail::make_context(options_, target.colour.width(), target.colour.height());
+        interpolator_program<Interp, shader_type> program{&interpolator_, &shader, {0, 0, 1}};
+        const auto run = [&]<bool HasDepth>() {
+            for (std::size_t t = 0; t + 2 < m.indices.size(); t += 3) {
+                const std::uint32_t i0 = m.indices[t], i1 = m.indices[t + 1], i2 = m.indices[t + 2];
+                program.face_normal = safe_normalize(
+                    glm::cross(eye_positions[i1] - eye_positions[i0], eye_positions[i2] - eye_positions[i0]),
+                    exact_math{});
+                detail::raster_one<Depth, ScreenInterpolation, HasDepth>(program, ctx, vertices[i0], vertices[i1],
+                                                                         vertices[i2], provoking_slot_v<Interp>,
+                                                                         target, overflow_);
+            }
+        };
+        if (target.depth.empty())
+            run.template operator()<false>();
+        else
+            run.template operator()<true>();
+    }
+
+    /// The overflow policy's frame pass (e.g. divide_by_peak), after the frame's draws.
+    void resolve(render_target<C> target) const { overflow_.resolve(target.colour); }
+
+private:
+    Lights lights_;
+    [[no_unique_address]] Model model_;
+    [[no_unique_address]] ViewerT viewer_;
+    [[no_unique_address]] Math math_;
+    [[no_unique_address]] Overflow overflow_;
+    [[no_unique_address]] Interp interpolator_;
+    raster_options options_{};
+};
+
+} // namespace illum
