@@ -131,7 +131,9 @@ inline tinyobj::ObjReaderConfig obj_config() {
 /// normal is zero, or the file has no faces.
 template <NormalWeighting W = uniform_weighting>
 mesh load_obj(const std::filesystem::path& path, W = {}) {
-    const std::string source = "'" + path.string() + "'";
+    std::string source = path.string();
+    source.insert(source.begin(), '\'');
+    source.push_back('\'');
     std::ifstream probe(path);
     if (!probe) detail::obj_fail(source, "cannot open the file");
     probe.close();
