@@ -13,7 +13,7 @@ cmake --build build/release -j "$jobs"
 ctest --test-dir build/release -j "$jobs" --output-on-failure
 
 cmake -S . -B build/sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-      -DILLUM_SANITIZE=ON -DILLUM_BUILD_TESTS=ON -DILLUM_BUILD_BENCHMARKS=OFF -DILLUM_BUILD_EXAMPLES=OFF
+      -DILLUM_SANITIZE=ON -DILLUM_BUILD_TESTS=ON -DILLUM_BUILD_FUZZERS=ON -DILLUM_BUILD_BENCHMARKS=OFF -DILLUM_BUILD_EXAMPLES=OFF
 cmake --build build/sanitize -j "$jobs"
 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1 \
   ctest --test-dir build/sanitize -j "$jobs" --output-on-failure -LE no_sanitize

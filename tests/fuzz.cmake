@@ -1,0 +1,27 @@
+# libFuzzer targets (clang only, -DILLUM_BUILD_FUZZERS=ON): fuzz_shading, run by ctest as
+# fuzz:shading for a bounded time over the committed seed corpus.
+option(ILLUM_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+if(ILLUM_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(WARNING "ILLUM_BUILD_FUZZERS needs clang (libFuzzer); the fuzzers are not built with ${CMAKE_CXX_COMPILER_ID}")
+  else()
+    set(ILLUM_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined,float-divide-by-zero -fno-sanitize-recover=all
+        -fno-omit-frame-pointer -g)
+    # illum_add_fuzzer(<name>): tests/fuzz/<name>.cpp, corpus tests/fuzz/corpus/<short>/, ctest fuzz:<short>
+    function(illum_add_fuzzer name short)
+      add_executable(${name} fuzz/${name}.cpp)
+      target_link_libraries(${name} PRIVATE illum::illum)
+      target_compile_options(${name} PRIVATE -Wall -Wextra -Wpedantic -Wshadow ${ILLUM_FUZZ_FLAGS})
+      target_link_options(${name} PRIVATE ${ILLUM_FUZZ_FLAGS})
+      # New inputs go to a build-tree corpus (first directory); the committed seeds are read only.
+      set(work ${CMAKE_CURRENT_BINARY_DIR}/fuzz/${short})
+      file(MAKE_DIRECTORY ${work}/corpus ${work}/artifacts)
+      add_test(NAME fuzz:${short}
+        COMMAND ${name} -max_total_time=60 -rss_limit_mb=2048 -artifact_prefix=${work}/artifacts/
+                ${work}/corpus ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${short})
+      set_tests_properties(fuzz:${short} PROPERTIES LABELS fuzz TIMEOUT 300
+        ENVIRONMENT "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1")
+    endfunction()
+    illum_add_fuzzer(fuzz_shading shading)
+  endif()
+endif()
