@@ -24,3 +24,8 @@ if(ILLUM_WITH_MESA AND OSMESA_LIB)
   target_compile_definitions(accuracy_report PRIVATE ILLUM_PEER_OSMESA)
 endif()
 illum_project_options(accuracy_report)
+
+# trade_bench: illum's renderer and GL facade on the peer's scenes (names pair with peer_bench).
+add_executable(trade_bench ${CMAKE_CURRENT_SOURCE_DIR}/trade_bench.cpp)
+target_link_libraries(trade_bench PRIVATE illum::illum benchmark::benchmark)
+illum_project_options(trade_bench)

@@ -12,6 +12,8 @@
 #include <stdexcept>
 #include <string>
 #include <tuple>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -20,6 +22,7 @@
 #include <illum/analytic.hpp>
 #include <illum/color.hpp>
 #include <illum/error.hpp>
+#include <illum/fast_math.hpp>
 #include <illum/gl.hpp>
 #include <illum/illumination.hpp>
 #include <illum/image.hpp>
@@ -28,6 +31,7 @@
 #include <illum/mesh.hpp>
 #include <illum/overflow.hpp>
 #include <illum/reflection.hpp>
+#include <illum/renderer.hpp>
 
 namespace peer {
 
@@ -754,16 +758,142 @@ private:
 
 namespace peer {
 
+// ---------------------------------------------------------------- illum's renderer
+
+template <class I> inline constexpr const char* interpolator_name = "user";
+template <illum::flat_normal W> inline constexpr const char* interpolator_name<illum::flat_shading<W>> = "flat";
+template <> inline constexpr const char* interpolator_name<illum::gouraud_shading> = "gouraud";
+template <> inline constexpr const char* interpolator_name<illum::phong_shading> = "phong";
+
+template <class M> inline constexpr const char* math_name = "user";
+template <> inline constexpr const char* math_name<illum::exact_math> = "exact";
+template <> inline constexpr const char* math_name<illum::fast_pow_math> = "fast_pow";
+template <> inline constexpr const char* math_name<illum::schlick_math> = "schlick";
+template <> inline constexpr const char* math_name<illum::table_pow_math<256>> = "table_pow256";
+template <> inline constexpr const char* math_name<illum::rsqrt_newton_math> = "rsqrt_newton";
+template <> inline constexpr const char* math_name<illum::rsqrt_estimate_math> = "rsqrt_estimate";
+template <> inline constexpr const char* math_name<illum::no_renormalize_math> = "no_renormalize";
+
+/// A math policy for scene `s`: table_pow_math tabulates the scene's shininess.
+template <class Math>
+Math make_math(const scene& s) {
+    if constexpr (std::is_constructible_v<Math, double>)
+        return Math(s.shininess);
+    else
+        return Math{};
+}
+
+/// One illum renderer configuration: interpolator Interp, colour and compute scalar T
+/// (float or double), math policy Math; Blinn-Phong, infinite viewer, perspective-correct,
+/// depth LESS, back faces culled, keep_hdr (HDR kept; the 8-bit image clamps as GL does).
+template <class Interp, class T, class Math>
+struct illum_config {
+    using interpolator = Interp;
+    using scalar = T;
+    using math = Math;
+    static std::string name() {
+        return std::string(interpolator_name<Interp>) + "_" + (sizeof(T) == 4 ? "float" : "double") + "_" +
+               math_name<Math>;
+    }
+    static config describe() {
+        return {"illum", name(), interpolator_name<Interp>, sizeof(T) == 4 ? "float" : "double", math_name<Math>};
+    }
+};
+
+/// illum's renderer drawing the scene into its own colour (rgb<T>, HDR) and depth images.
+template <class Config>
+class illum_scene_renderer {
+public:
+    using T = typename Config::scalar;
+    using C = illum::rgb<T>;
+    using lights_type = decltype(illum_lights<T>(std::declval<const scene&>()));
+    using renderer_type = illum::renderer<C, typename Config::interpolator, illum::blinn_phong, lights_type,
+                                          illum::keep_hdr, illum::infinite_viewer, typename Config::math>;
+
+    /// Modelview s.view() for a world-space mesh (world_mesh()), else s.model_view().
+    illum_scene_renderer(const scene& s, int width, int height, bool world_space_mesh)
+        : renderer_(illum_lights<T>(s), illum::blinn_phong{}, illum::infinite_viewer{},
+                    make_math<typename Config::math>(s)),
+          material_(s.material<T>()), colour_(width, height, C::zero()), depth_(width, height, 1.f),
+          model_view_(world_space_mesh ? s.view() : s.model_view()), projection_(s.projection(width, height)) {
+        renderer_.options().view = {0, 0, width, height};
+        renderer_.options().cull = illum::cull_mode::back;
+    }
+
+    /// One frame: clear colour (black) and depth (1), draw.
+    void frame(const illum::mesh& m) {
+        colour_.view().fill(C::zero());
+        depth_.view().fill(1.f);
+        renderer_.draw({colour_.view(), depth_.view()}, m, material_, model_view_, projection_);
+    }
+
+    peer::frame result() const {
+        peer::frame f;
+        f.hdr = illum::image<illum::rgb<double>>(colour_.width(), colour_.height());
+        f.coverage = illum::image<std::uint8_t>(colour_.width(), colour_.height(), 0);
+        for (int y = 0; y < colour_.height(); ++y)
+            for (int x = 0; x < colour_.width(); ++x) {
+                f.hdr(x, y) = illum::color_cast<double>(colour_(x, y));
+                f.coverage(x, y) = depth_(x, y) < 1.f ? 1 : 0;
+            }
+        f.ldr = illum::to_rgba8(colour_);
+        f.has_hdr = true;
+        return f;
+    }
+    const illum::image<C>& colour() const noexcept { return colour_; }
+
+private:
+    renderer_type renderer_;
+    illum::material<C> material_;
+    illum::image<C> colour_;
+    illum::image<float> depth_;
+    glm::mat4 model_view_, projection_;
+};
+
+using flat_last = illum::flat_shading<>;
+/// The configurations measured: every interpolator in float and double with exact math; the
+/// fast math policies in float where they act (pow per vertex for Gouraud, per pixel for Phong;
+/// rsqrt and renormalisation per pixel for Phong).
+using illum_configs = std::tuple<
+    illum_config<flat_last, float, illum::exact_math>, illum_config<flat_last, double, illum::exact_math>,
+    illum_config<illum::gouraud_shading, float, illum::exact_math>,
+    illum_config<illum::gouraud_shading, double, illum::exact_math>,
+    illum_config<illum::gouraud_shading, float, illum::fast_pow_math>,
+    illum_config<illum::gouraud_shading, float, illum::schlick_math>,
+    illum_config<illum::gouraud_shading, float, illum::table_pow_math<256>>,
+    illum_config<illum::phong_shading, float, illum::exact_math>,
+    illum_config<illum::phong_shading, double, illum::exact_math>,
+    illum_config<illum::phong_shading, float, illum::fast_pow_math>,
+    illum_config<illum::phong_shading, float, illum::schlick_math>,
+    illum_config<illum::phong_shading, float, illum::table_pow_math<256>>,
+    illum_config<illum::phong_shading, float, illum::rsqrt_newton_math>,
+    illum_config<illum::phong_shading, float, illum::rsqrt_estimate_math>,
+    illum_config<illum::phong_shading, float, illum::no_renormalize_math>>;
+
+/// Calls f(Config{}) for every configuration in the tuple type Configs.
+template <class Configs, class F>
+void for_each_config(F&& f) {
+    [&]<std::size_t... I>(std::index_sequence<I...>) {
+        (f(std::tuple_element_t<I, Configs>{}), ...);
+    }(std::make_index_sequence<std::tuple_size_v<Configs>>{});
+}
+
 template <class F>
 void illum_systems(const scene& s, const illum::mesh& m, int width, int height, F&& f) {
     illum::gl::context<8> gl(width, height);
-    for (bool flat : {true, false}) {
-        if (s.shininess > 128) continue; // GL's limit, kept by the facade
-        configure_facade(gl, s, flat, m, true);
-        facade_frame(gl, m);
-        f(config{"illum", flat ? "flat_gl_facade" : "gouraud_gl_facade", flat ? "flat" : "gouraud", "float", "gl"},
-          facade_result(gl));
-    }
+    if (s.shininess <= 128) // GL's limit, kept by the facade
+        for (bool flat : {true, false}) {
+            configure_facade(gl, s, flat, m, true);
+            facade_frame(gl, m);
+            f(config{"illum", flat ? "flat_gl_facade" : "gouraud_gl_facade", flat ? "flat" : "gouraud", "float",
+                     "gl"},
+              facade_result(gl));
+        }
+    for_each_config<illum_configs>([&]<class Config>(Config) {
+        illum_scene_renderer<Config> r(s, width, height, true);
+        r.frame(m);
+        f(Config::describe(), r.result());
+    });
 }
 
 } // namespace peer
