@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <numbers>
 #include <tuple>
 #include <vector>
@@ -213,6 +214,26 @@ struct gl_material_state {
     glm::vec4 ambient{0.2f, 0.2f, 0.2f, 1}, diffuse{0.8f, 0.8f, 0.8f, 1}, specular{0, 0, 0, 1}, emission{0, 0, 0, 1};
     float shininess = 0;
 };
+
+/// OpenGL's specular factor (n (.) h)^s, h = normalize(VP + V), with n as given: without
+/// NORMALIZE a scaled modelview leaves |n| != 1 and GL (and Mesa) let n.h exceed 1, unlike
+/// illum::blinn_phong, which clamps the base to [0, 1]. The power is capped at the largest
+/// finite float so that a zero specular colour times it stays 0, never NaN.
+struct gl_blinn_phong {
+    static constexpr bool reflects_ambient = true;
+    static constexpr bool reflects_diffuse = true;
+    static constexpr bool reflects_specular = true;
+
+    template <class V, class Math>
+    scalar_of<V> specular_term(const V& normal, const V& light_vector, const V& view_vector, scalar_of<V> shininess,
+                               const Math& math) const noexcept {
+        using S = scalar_of<V>;
+        const V half_vector = safe_normalize(light_vector + view_vector, math);
+        const S power = S(math.pow(positive_part(dot3(normal, half_vector)), shininess));
+        return min(power, S(std::numeric_limits<element_t<S>>::max()));
+    }
+};
+static_assert(ReflectionModel<gl_blinn_phong>);
 
 inline rgba_f gl_colour(const glm::vec4& v) noexcept { return rgba_f{{v.x, v.y, v.z, v.w}}; }
 
@@ -934,7 +955,7 @@ private:
     void light_vertices(const std::vector<glm::vec3>& eye, const std::vector<glm::vec3>& normals,
                         std::vector<detail::gl_varying>& out) const {
         const detail::gl_light_set lights = build_lights();
-        const auto front = make_shader(build_material(0), lights, blinn_phong{}, ViewerT{});
+        const auto front = make_shader(build_material(0), lights, detail::gl_blinn_phong{}, ViewerT{});
         const bool separate = color_control_ == SEPARATE_SPECULAR_COLOR;
         for (std::size_t i = 0; i < eye.size(); ++i) {
             const rgba_f c = combine(front.shade_parts(eye[i], normals[i]), separate);
@@ -942,7 +963,7 @@ private:
             out[i].c[1] = c;
         }
         if (two_side_) {
-            const auto back = make_shader(build_material(1), lights, blinn_phong{}, ViewerT{});
+            const auto back = make_shader(build_material(1), lights, detail::gl_blinn_phong{}, ViewerT{});
             for (std::size_t i = 0; i < eye.size(); ++i)
                 out[i].c[1] = combine(back.shade_parts(eye[i], -normals[i]), separate);
         }
@@ -1043,13 +1064,20 @@ private:
 
     /// Primitive assembly with the provoking vertex of Table 2.12 / ARB_provoking_vertex
     /// (1-based i: independent triangles 3i (last) / 3i-2 (first), strips i+2 / i, fans
-    /// i+2 / i+1, quads 4i / 4i-3, quad strips 2i+2 / 2i-1, polygons vertex 1). Quads are split
-    /// along the diagonal v1-v3 as Mesa does ((v0,v1,v3), (v1,v2,v3)); strip triangles with odd
+    /// i+2 / i+1, quads 4i / 4i-3, quad strips 2i+2 / 2i-1, polygons vertex 1). A quad's split
+    /// diagonal is left to the implementation (GL 2.1 3.5.5 asks only for a convex combination);
+    /// as measured on Mesa llvmpipe, a draw call whose vertices all lie inside the view volume
+    /// splits along v0-v2 ((v0,v1,v2), (v0,v2,v3): its direct path) and one with any vertex
+    /// outside along v1-v3 ((v0,v1,v3), (v1,v2,v3): its clipping pipeline). Mesa decides per
+    /// chunk of vertices, this facade per draw call. Strip triangles with odd
     /// index are emitted as (i+1, i, i+2) so all keep the strip's orientation.
     template <class Program>
     void assemble(const Program& program, const raster_options& options, enum_type mode,
                   std::vector<clip_vertex<detail::gl_varying>>& v, const std::vector<std::uint32_t>& o) {
         const bool last = provoking_ == LAST_VERTEX_CONVENTION;
+        quad_split_13_ = false;
+        if (mode == QUADS || mode == QUAD_STRIP)
+            for (std::uint32_t k : o) quad_split_13_ = quad_split_13_ || illum::detail::outcode(v[k].position) != 0;
         const std::size_t n = o.size();
         switch (mode) {
         case TRIANGLES:
@@ -1078,17 +1106,23 @@ private:
         }
     }
 
-    /// One quad (p0, p1, p2, p3 in polygon order) as (p0,p1,p3), (p1,p2,p3).
+    /// One quad (p0, p1, p2, p3 in polygon order) as (p0,p1,p2), (p0,p2,p3), or as (p0,p1,p3),
+    /// (p1,p2,p3) when the draw call needs clipping (see assemble).
     template <class Program>
     void quad(const Program& program, const raster_options& options, std::vector<clip_vertex<detail::gl_varying>>& v,
               std::uint32_t p0, std::uint32_t p1, std::uint32_t p2, std::uint32_t p3, bool last, bool strip = false) {
         // For QUADS the provoking vertex is p3 (last) or p0 (first). For QUAD_STRIP (polygon
         // order v(2i), v(2i+1), v(2i+3), v(2i+2)) it is v(2i+3) = p2 (last) or v(2i) = p0 (first).
         const std::uint32_t provoking = last ? (strip ? p2 : p3) : p0;
-        // The second triangle (p1, p2, p3) may not contain the provoking vertex: for flat
-        // shading its colour is then carried by a copy of p3 whose varying is the provoking one.
-        emit_with_provoking(program, options, v, p0, p1, p3, provoking);
-        emit_with_provoking(program, options, v, p1, p2, p3, provoking);
+        // A triangle may not contain the provoking vertex (p3 is not in (p0, p1, p2)): for flat
+        // shading its colour is then carried by a copy of a corner (see emit_with_provoking).
+        if (quad_split_13_) {
+            emit_with_provoking(program, options, v, p0, p1, p3, provoking);
+            emit_with_provoking(program, options, v, p1, p2, p3, provoking);
+        } else {
+            emit_with_provoking(program, options, v, p0, p1, p2, provoking);
+            emit_with_provoking(program, options, v, p0, p2, p3, provoking);
+        }
     }
 
     template <class Program>
@@ -1115,6 +1149,7 @@ private:
     bool in_begin_ = false;
     enum_type begin_mode_ = TRIANGLES;
     std::vector<vertex_in> batch_;
+    bool quad_split_13_ = false; // per draw call, see assemble()
 
     bool lighting_ = false, depth_test_ = false, cull_enabled_ = false, normalize_ = false, rescale_normal_ = false;
     bool vertex_array_enabled_ = false, normal_array_enabled_ = false;
