@@ -86,7 +86,7 @@ TEST_CASE("uniform, area and angle weighting differ where they must", "[mesh_nor
     CHECK(area_weighting::weight(o, 2.0 * x, 3.0 * y, glm::cross(2.0 * x, 3.0 * y)) == 3.0);
 }
 
-TEST_CASE("degenerate faces contribute nothing; cancelling faces keep a finite normal", "[mesh_normals]") {
+TEST_CASE("degenerate faces contribute nothing and cancelling faces keep a finite normal", "[mesh_normals]") {
     mesh m = split_fan();
     const auto before = vertex_normals(m, area_weighting{});
     // a sliver (collinear points through vertex 0) and a collapsed triangle

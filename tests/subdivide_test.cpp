@@ -13,8 +13,6 @@
 using namespace illum;
 
 namespace {
-constexpr double pi = 3.14159265358979323846;
-
 // regular tetrahedron on alternate cube corners, faces wound outward
 mesh tetrahedron() {
     mesh m;
