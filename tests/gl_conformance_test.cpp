@@ -524,6 +524,35 @@ void smooth_quads(G& gl) {
 }
 
 template <class G>
+void smooth_quads_inside(G& gl) {
+    perspective_camera(gl);
+    gl.translatef(0, 0, -3);
+    gl.rotatef(-10, 1, 0, 0);
+    grid_quads(gl, 1.0f, 5, true); // every vertex inside the view volume: Mesa's v0-v2 split
+}
+
+template <class G>
+void directional_spot(G& gl) {
+    perspective_camera(gl);
+    lit_defaults(gl);
+    // spot cones apply to directional lights too (GL 2.1 2.14.1): a constant factor
+    v4(gl, LIGHT0, POSITION, 0, 0, 1, 0);
+    const float dir[3] = {0.3f, 0, -1};
+    gl.lightfv(LIGHT0, SPOT_DIRECTION, dir);
+    gl.lightf(LIGHT0, SPOT_CUTOFF, 60);
+    gl.lightf(LIGHT0, SPOT_EXPONENT, 20);
+    v4(gl, LIGHT1, POSITION, -1, 1, 1, 0); // outside its cone: spot = 0 scales even its ambient
+    v4(gl, LIGHT1, AMBIENT, 0.5f, 0, 0, 1);
+    v4(gl, LIGHT1, DIFFUSE, 1, 1, 0, 1);
+    const float away[3] = {0, 0, 1};
+    gl.lightfv(LIGHT1, SPOT_DIRECTION, away);
+    gl.lightf(LIGHT1, SPOT_CUTOFF, 30);
+    gl.enable(LIGHT1);
+    gl.translatef(0, 0, -3);
+    sphere_strips(gl, 1.f);
+}
+
+template <class G>
 void flat_quads_last(G& gl) {
     perspective_camera(gl);
     gl.shade_model(FLAT);
@@ -584,9 +613,9 @@ void near_plane_crossing(G& gl) {
     gl.lightf(LIGHT0, LINEAR_ATTENUATION, 0.3f);
     // a floor from z = +4 (behind the eye) to z = -12: every column of triangles crosses z = -1
     gl.translatef(0, -0.6f, 0);
-    gl.rotatef(-90, 1, 0, 0);
+    gl.rotatef(-90, 1, 0, 0); // object y -> eye -z
     gl.scalef(1, 8, 1);
-    gl.translatef(0, -0.5f, 0);
+    gl.translatef(0, 0.3f, 0); // y in [-0.7, 1.3] * 8: eye z from +5.6 to -10.4
     grid_quads(gl, 1.f, 8, false);
 }
 
@@ -715,6 +744,7 @@ const std::vector<scene>& scenes() {
         ILLUM_SCENE(flat_strip_first, false),  ILLUM_SCENE(flat_fan_last, false),
         ILLUM_SCENE(flat_fan_first, false),    ILLUM_SCENE(smooth_strip, false),
         ILLUM_SCENE(smooth_fan, false),        ILLUM_SCENE(smooth_quads, false),
+        ILLUM_SCENE(smooth_quads_inside, false), ILLUM_SCENE(directional_spot, false),
         ILLUM_SCENE(flat_quads_last, false),   ILLUM_SCENE(flat_quads_first, false),
         ILLUM_SCENE(smooth_polygon, false),    ILLUM_SCENE(flat_polygon, false),
         ILLUM_SCENE(orthographic, false),      ILLUM_SCENE(near_plane_crossing, true),

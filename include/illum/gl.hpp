@@ -898,8 +898,9 @@ private:
     }
 
     /// Builds the library's light set for this draw, in eye space. A directional light with a
-    /// cutoff below 180 gets its (constant) spot factor folded into its intensities (the
-    /// specification applies spot to every light; note Mesa ignores it for directional lights).
+    /// cutoff below 180 gets its spot factor (constant over the scene: VP is the same
+    /// everywhere) folded into its intensities; the specification, and Mesa, apply spot to
+    /// every light.
     detail::gl_light_set build_lights() const {
         detail::gl_light_set set{ambient_light<rgba_f>(detail::gl_colour(scene_ambient_)), {}, {}};
         for (std::size_t i = 0; i < MaxLights; ++i) {
