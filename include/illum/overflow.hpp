@@ -23,14 +23,17 @@ concept OverflowPolicy = Colour<C> && requires(const P& p, const C& c, image_vie
     p.resolve(view);
 };
 
-/// Clamp each lit channel to [0, maximum] (OpenGL's clamp to [0,1]; NaN becomes 0).
+/// Clamp each lit channel to [0, maximum] and alpha (if any) to [0, 1] (OpenGL's clamp to
+/// [0,1]; NaN becomes 0).
 struct clamp_overflow {
     float maximum = 1;
     template <Colour C>
     constexpr C map(C c) const noexcept {
         using T = typename C::value_type;
-        for (std::size_t i = 0; i < C::channels; ++i)
-            c[i] = c[i] > T(0) ? (c[i] < T(maximum) ? c[i] : T(maximum)) : T(0);
+        for (std::size_t i = 0; i < C::channels; ++i) {
+            const T top = i < C::lit_channels ? T(maximum) : T(1);
+            c[i] = c[i] > T(0) ? (c[i] < top ? c[i] : top) : T(0);
+        }
         return c;
     }
     template <Colour C>
