@@ -45,6 +45,17 @@ TEST_CASE("weld_vertices merges within epsilon, greedily and without chaining", 
     CHECK(w.normals.empty());
 }
 
+TEST_CASE("weld_vertices joins the lowest-numbered survivor in reach, whatever cell it is in", "[mesh_cleanup]") {
+    // epsilon 1 (grid cells 2 wide): A = 0 and Q = 2 lie in x-cell 1, P = 1 in x-cell 0; C = 3
+    // is within 0.9 of both A and P (which are 1.8 apart), and 1.5+ away from Q
+    mesh m;
+    m.positions = {{2.8f, 0, 0}, {1.0f, 0, 0}, {2.0f, 0, 1.5f}, {1.9f, 0, 0}};
+    m.indices = {0, 1, 2, 3, 1, 2};
+    const mesh w = weld_vertices(m, 1.0f);
+    REQUIRE(w.positions.size() == 3);
+    CHECK(w.indices == std::vector<std::uint32_t>{0, 1, 2, 0, 1, 2}); // C -> A, not P
+}
+
 TEST_CASE("weld_vertices: exact mode, signed zero, collapsed triangles, cell boundaries", "[mesh_cleanup]") {
     mesh m;
     m.positions = {{0, 0, 0}, {-0.0f, 0, 0}, {1, 0, 0}, {1, 1e-7f, 0}, {0, 1, 0}};

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <limits>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -74,42 +75,49 @@ struct weld_cell_hash {
         return std::size_t(h);
     }
 };
-/// Grid cell of coordinate x for cell size `cell` (> 0), clamped to +-2^60 so the conversion
-/// is defined; clamping only merges far cells, the exact distance test still decides.
-inline std::int64_t weld_cell_coordinate(double x, double cell) noexcept {
+
+/// One axis of a grid cell of size 2 epsilon: the cell index and which neighbours an
+/// epsilon-ball around the point can reach (the lower one when the point lies in the lower
+/// half of its cell, the upper one in the upper half, both within a 1e-3 rounding margin or
+/// when the index was clamped to +-2^60 so that the conversion is defined).
+struct weld_axis {
+    std::int64_t cell;
+    bool lower, upper;
+};
+inline weld_axis weld_axis_of(double x, double cell_size) noexcept {
     constexpr double limit = 0x1p60;
-    double q = std::floor(x / cell);
-    q = q < -limit ? -limit : (q > limit ? limit : q);
-    return std::int64_t(q);
+    const double scaled = x / cell_size;
+    const double q = std::floor(scaled);
+    if (!(q > -limit && q < limit)) return {std::int64_t(q < 0 ? -limit : limit), true, true};
+    const double frac = scaled - q;
+    return {std::int64_t(q), frac < 0.501, frac > 0.499};
 }
 /// Cell of an exact-equality weld: the coordinate's bit pattern (+0 and -0 identified).
-inline std::int64_t exact_cell_coordinate(float x) noexcept {
+inline weld_axis exact_axis_of(float x) noexcept {
     if (x == 0.0f) x = 0.0f;
     std::uint32_t bits;
     std::memcpy(&bits, &x, sizeof bits);
-    return std::int64_t(bits);
+    return {std::int64_t(bits), false, false};
 }
 } // namespace detail
 
 /// Merges vertices that lie within `epsilon` of each other (Euclidean distance <= epsilon;
 /// epsilon = 0 merges exactly equal coordinates, +0 == -0). Greedy in index order: each vertex
-/// joins the first earlier surviving vertex within reach, else survives itself, so merging is
-/// not transitive chaining and the surviving vertex keeps its own position. Triangles that
-/// collapse (repeated index) are removed; vertices left unreferenced stay (see
-/// remove_unreferenced_vertices). Expected O(V) with a uniform grid of cell size epsilon.
+/// joins the lowest-numbered surviving vertex within reach, else survives itself, so merging
+/// does not chain (a survivor keeps its own position and nothing farther than epsilon from it
+/// joins it). Triangles that collapse (repeated index) are removed; vertices left unreferenced
+/// stay (see remove_unreferenced_vertices). Expected O(V): a hash grid of cell size
+/// 2 epsilon, at most 8 cells searched per vertex.
 /// Rules (invalid_parameter): epsilon finite and >= 0; the mesh valid.
 inline mesh weld_vertices(const mesh& m, float epsilon, weld_mode mode = weld_mode::position_only) {
     m.validate();
     detail::require_non_negative(epsilon, "weld_vertices", "epsilon must be finite and >= 0");
+    constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
     const bool compare_normals = mode == weld_mode::position_and_normal && !m.normals.empty();
     const double eps = double(epsilon);
     const double eps2 = eps * eps;
-    const auto cell_of = [&](const glm::vec3& p) {
-        if (epsilon == 0.0f)
-            return detail::weld_cell{detail::exact_cell_coordinate(p.x), detail::exact_cell_coordinate(p.y),
-                                     detail::exact_cell_coordinate(p.z)};
-        return detail::weld_cell{detail::weld_cell_coordinate(p.x, eps), detail::weld_cell_coordinate(p.y, eps),
-                                 detail::weld_cell_coordinate(p.z, eps)};
+    const auto axis = [&](float x) {
+        return epsilon == 0.0f ? detail::exact_axis_of(x) : detail::weld_axis_of(double(x), 2.0 * eps);
     };
     const auto close = [&](std::uint32_t a, std::uint32_t b) {
         const glm::dvec3 dp = detail::to_dvec(m.positions[a]) - detail::to_dvec(m.positions[b]);
@@ -118,33 +126,39 @@ inline mesh weld_vertices(const mesh& m, float epsilon, weld_mode mode = weld_mo
         const glm::dvec3 dn = detail::to_dvec(m.normals[a]) - detail::to_dvec(m.normals[b]);
         return glm::dot(dn, dn) <= eps2;
     };
-    std::unordered_map<detail::weld_cell, std::vector<std::uint32_t>, detail::weld_cell_hash> grid;
-    grid.reserve(m.positions.size());
+    // survivors per cell as singly linked lists in increasing index order:
+    // cells[cell] = {first, last}, next[survivor] -> ... -> none
+    std::unordered_map<detail::weld_cell, std::pair<std::uint32_t, std::uint32_t>, detail::weld_cell_hash> cells;
+    cells.reserve(m.positions.size());
+    std::vector<std::uint32_t> next(m.positions.size(), none);
     std::vector<std::uint32_t> remap(m.positions.size());
     mesh result;
-    const int reach = epsilon == 0.0f ? 0 : 1;
     for (std::uint32_t v = 0; v < m.positions.size(); ++v) {
-        const detail::weld_cell cell = cell_of(m.positions[v]);
-        std::uint32_t found = std::numeric_limits<std::uint32_t>::max();
-        for (int dx = -reach; dx <= reach && found == std::numeric_limits<std::uint32_t>::max(); ++dx)
-            for (int dy = -reach; dy <= reach && found == std::numeric_limits<std::uint32_t>::max(); ++dy)
-                for (int dz = -reach; dz <= reach; ++dz) {
-                    // the clamp keeps cells within +-2^60, so +-1 cannot overflow
-                    const auto it = grid.find({cell.x + dx, cell.y + dy, cell.z + dz});
-                    if (it == grid.end()) continue;
-                    for (std::uint32_t candidate : it->second)
-                        if (close(v, candidate)) {
-                            found = candidate;
+        const detail::weld_axis ax = axis(m.positions[v].x), ay = axis(m.positions[v].y), az = axis(m.positions[v].z);
+        std::uint32_t found = none;
+        // the cell indices stay within +-2^60 (or 32-bit patterns), so +-1 cannot overflow
+        for (int dx = ax.lower ? -1 : 0; dx <= (ax.upper ? 1 : 0); ++dx)
+            for (int dy = ay.lower ? -1 : 0; dy <= (ay.upper ? 1 : 0); ++dy)
+                for (int dz = az.lower ? -1 : 0; dz <= (az.upper ? 1 : 0); ++dz) {
+                    const auto it = cells.find({ax.cell + dx, ay.cell + dy, az.cell + dz});
+                    if (it == cells.end()) continue;
+                    // increasing order: the first match is this cell's lowest; stop at the best so far
+                    for (std::uint32_t c = it->second.first; c != none && c < found; c = next[c])
+                        if (close(v, c)) {
+                            found = c;
                             break;
                         }
-                    if (found != std::numeric_limits<std::uint32_t>::max()) break;
                 }
-        if (found != std::numeric_limits<std::uint32_t>::max()) {
+        if (found != none) {
             remap[v] = remap[found];
             continue;
         }
         remap[v] = std::uint32_t(result.positions.size());
-        grid[cell].push_back(v);
+        auto [it, inserted] = cells.try_emplace({ax.cell, ay.cell, az.cell}, v, v);
+        if (!inserted) {
+            next[it->second.second] = v;
+            it->second.second = v;
+        }
         result.positions.push_back(m.positions[v]);
         if (compare_normals) result.normals.push_back(m.normals[v]);
     }
