@@ -38,7 +38,7 @@ using shader_for_t = decltype(make_shader(std::declval<const material<C>&>(), st
 namespace detail {
 /// Lazily names the shader type only once the light set, model, viewer and math are known to
 /// be valid, so a bad policy fails on its own concept rather than inside make_shader.
-template <class I, Colour C, class Lights, class Model, class ViewerT, class Math>
+template <class I, class C, class Lights, class Model, class ViewerT, class Math>
 concept interpolator_for_policies = Interpolator<I, shader_for_t<C, Lights, Model, ViewerT, Math>>;
 
 inline bool finite_matrix(const glm::mat4& m) noexcept {

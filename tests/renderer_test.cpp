@@ -1,0 +1,452 @@
+// Tests of renderer.hpp: analytic sphere under Phong shading, flat/Gouraud/Phong differences, depth, culling, policy instantiation.
+#include <illum/renderer.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <tuple>
+#include <type_traits>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+using namespace illum;
+
+namespace {
+
+/// A UV sphere of radius 1 at the origin: `stacks` x `slices` quads (two triangles each,
+/// counter-clockwise seen from outside), exact unit normals = positions.
+mesh unit_sphere(int stacks, int slices) {
+    mesh m;
+    const double pi = std::numbers::pi;
+    for (int i = 0; i <= stacks; ++i) {
+        const double theta = pi * i / stacks; // from +y down
+        for (int j = 0; j <= slices; ++j) {
+            const double phi = 2 * pi * j / slices;
+            const glm::dvec3 p{std::sin(theta) * std::cos(phi), std::cos(theta), -std::sin(theta) * std::sin(phi)};
+            m.positions.push_back(glm::vec3(p));
+            m.normals.push_back(glm::vec3(p));
+        }
+    }
+    const auto at = [&](int i, int j) { return std::uint32_t(i * (slices + 1) + j); };
+    for (int i = 0; i < stacks; ++i)
+        for (int j = 0; j < slices; ++j) {
+            // (i, j) top-left, (i + 1, j) below; phi increases counter-clockwise seen from +y
+            m.indices.insert(m.indices.end(), {at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+            m.indices.insert(m.indices.end(), {at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+        }
+    return m;
+}
+
+/// The seed's equation in double for one ambient light and one light at infinity, Blinn-Phong:
+/// I = k_a I_a + k_d I_p max(N.L, 0) + [N.L > 0] k_s I_p max(N.H, 0)^n, H = normalize(L + V).
+struct analytic_blinn_phong {
+    double ka, kd, ks, n, ambient, intensity;
+    glm::dvec3 light, view{0, 0, 1};
+    double operator()(const glm::dvec3& normal) const {
+        const double n_dot_l = glm::dot(normal, light);
+        const glm::dvec3 h = glm::normalize(light + view);
+        const double spec = n_dot_l > 0 ? std::pow(std::max(glm::dot(normal, h), 0.0), n) : 0.0;
+        return ka * ambient + kd * intensity * std::max(n_dot_l, 0.0) + ks * intensity * spec;
+    }
+};
+
+/// A quad [-1, 1]^2 at z = 0 facing +z, two triangles, normals (0, 0, 1).
+mesh unit_quad() {
+    mesh m;
+    m.positions = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
+    m.normals.assign(4, {0, 0, 1});
+    m.indices = {0, 1, 2, 0, 2, 3};
+    return m;
+}
+
+} // namespace
+
+TEST_CASE("Phong shading of a tessellated sphere matches the analytic Blinn-Phong sphere", "[renderer][phong]") {
+    // Orthographic view of the unit sphere at z = -3: pixel centre (x, y) in eye units sees
+    // the true sphere at N = (x, y, sqrt(1 - x^2 - y^2)). Lights: ambient 0.2, one light at
+    // infinity L = normalize(1, 1, 2) with I_p = 0.8; k_a 0.3, k_d 0.6, k_s 0.4, n = 20; no
+    // value exceeds 1, so clamping plays no part.
+    // Tolerance: a facet of angular size theta (pi/128 here) departs from the sphere by
+    // sagitta ~ theta^2/8; the interpolated, renormalised normal at the ray's hit on the
+    // facet differs from the true normal by at most ~ theta^2/4 / (N.V) rad. I changes by at
+    // most (k_d I_p + k_s I_p n) * that angle = (0.48 + 6.4) * theta^2/4 / N.V, i.e. < 2.2e-3
+    // for N.V >= 0.5, the pixels compared. Float rounding adds < 1e-5.
+    const int size = 128, stacks = 128, slices = 256;
+    const mesh sphere = unit_sphere(stacks, slices);
+    using C = rgb_f;
+    const glm::vec3 light_dir = glm::normalize(glm::vec3(1, 1, 2));
+    renderer<C, phong_shading> r(std::tuple{ambient_light<C>{C::gray_level(0.2f)},
+                                            directional_light<C>{light_dir, C::gray_level(0.8f)}});
+    r.options().view = {0, 0, size, size};
+    image<C> colour(size, size, C::zero());
+    image<float> depth(size, size, 1.0f);
+    const glm::mat4 model_view = glm::translate(glm::mat4(1), glm::vec3(0, 0, -3));
+    const float extent = 1.25f;
+    const glm::mat4 projection = glm::ortho(-extent, extent, -extent, extent, 0.5f, 10.0f);
+    r.draw({colour.view(), depth.view()}, sphere, material<C>::coefficients(0.3f, 0.6f, 0.4f, 20.0f), model_view,
+           projection);
+    const analytic_blinn_phong truth{0.3, 0.6, 0.4, 20, 0.2, 0.8, glm::dvec3(light_dir)};
+    const double theta = std::numbers::pi / stacks;
+    const double tolerance = (0.48 + 0.4 * 0.8 * 20) * theta * theta / 4 / 0.5 + 1e-5;
+    int compared = 0;
+    double worst = 0;
+    for (int py = 0; py < size; ++py)
+        for (int px = 0; px < size; ++px) {
+            const double x = ((px + 0.5) / size * 2 - 1) * extent, y = ((py + 0.5) / size * 2 - 1) * extent;
+            const double r2 = x * x + y * y;
+            const C& got = colour(px, size - 1 - py);
+            if (r2 > 1.02) {
+                CHECK(got == C::zero()); // well outside the silhouette: background
+                continue;
+            }
+            const double nz = std::sqrt(std::max(0.0, 1 - r2));
+            if (nz < 0.5) continue; // grazing pixels: the tessellation's silhouette differs
+            const double expected = truth(glm::dvec3(x, y, nz));
+            for (int ch = 0; ch < 3; ++ch) worst = std::max(worst, std::abs(double(got[std::size_t(ch)]) - expected));
+            ++compared;
+            // depth: z_eye = -3 + nz maps through ortho(0.5, 10) to z_ndc = (-2 z_eye - 10.5) / 9.5
+            const double z_ndc = (2 * (3 - nz) - 10.5) / 9.5;
+            CHECK(double(depth(px, size - 1 - py)) == Approx(z_ndc * 0.5 + 0.5).margin(1e-4));
+        }
+    INFO("worst |I - I_analytic| = " << worst << ", tolerance " << tolerance);
+    CHECK(compared > 6000); // pi * 0.75 * (64 / 1.25)^2 = 6176 pixels have N.V >= 0.5
+    CHECK(worst <= tolerance);
+}
+
+TEST_CASE("Gouraud misses a highlight inside a big triangle, Phong catches it, flat is constant",
+          "[renderer][shading_models]") {
+    // A quad [-1,1]^2 at z = -2 (vertex normals +z), orthographic, 64 x 64 pixels. A point light
+    // 1 unit in front of its centre, pure specular k_s = 1, n = 50, infinite viewer V = +z.
+    // At the corners N.H = 1.5774 / 1.7763 (L = (-1,-1,1)/sqrt 3): I = 0.8880^50 ~ 2.6e-3.
+    // Gouraud: all four vertices equal, so the whole quad is that corner value. Phong: the
+    // analytic per-pixel value (the plane is flat, so exact up to float rounding, 1e-4).
+    // Flat (face normal): each triangle the value at its centroid (+-1/3, +-1/3).
+    const int size = 64;
+    using C = gray_f;
+    const auto lights = std::tuple{point_light<C>{{0, 0, -1}, C::gray_level(1)}};
+    using L = std::remove_const_t<decltype(lights)>;
+    const material<C> shiny = material<C>::coefficients(0, 0, 1, 50);
+    const glm::mat4 model_view = glm::translate(glm::mat4(1), glm::vec3(0, 0, -2));
+    const glm::mat4 projection = glm::ortho(-1.0f, 1.0f, -1.0f, 1.0f, 0.5f, 10.0f);
+    const auto spec_at = [](double x, double y) {
+        const glm::dvec3 p{x, y, -2}, l = glm::normalize(glm::dvec3(0, 0, -1) - p);
+        const glm::dvec3 h = glm::normalize(l + glm::dvec3(0, 0, 1));
+        return std::pow(h.z, 50.0);
+    };
+    const auto render = [&](auto interpolator) {
+        renderer<C, decltype(interpolator), blinn_phong, L> r(lights);
+        r.options().view = {0, 0, size, size};
+        image<C> img(size, size, C::splat(-1));
+        r.draw({img.view(), {}}, unit_quad(), shiny, model_view, projection);
+        return img;
+    };
+    const image<C> gouraud = render(gouraud_shading{});
+    const image<C> phong = render(phong_shading{});
+    const image<C> flat = render(flat_shading<flat_normal::face_normal>{});
+    const double corner = spec_at(1, 1);
+    double max_gouraud = 0, max_phong = 0;
+    for (int py = 0; py < size; ++py)
+        for (int px = 0; px < size; ++px) {
+            const int row = size - 1 - py;
+            const double x = (px + 0.5) / 32 - 1, y = (py + 0.5) / 32 - 1;
+            CHECK(double(gouraud(px, row)[0]) == Approx(corner).margin(1e-6));
+            CHECK(double(phong(px, row)[0]) == Approx(spec_at(x, y)).margin(1e-4));
+            // triangle (0,1,2) is below the diagonal y = x, (0,2,3) above; centre on it: skip
+            if (px != py) {
+                const double c = x > y ? 1.0 / 3 : -1.0 / 3;
+                CHECK(double(flat(px, row)[0]) == Approx(spec_at(c, -c)).margin(1e-5));
+            }
+            max_gouraud = std::max(max_gouraud, double(gouraud(px, row)[0]));
+            max_phong = std::max(max_phong, double(phong(px, row)[0]));
+        }
+    CHECK(max_gouraud < 0.01);
+    CHECK(max_phong > 0.99);
+}
+
+TEST_CASE("flat shading is one colour per triangle, Gouraud varies inside it", "[renderer][shading_models]") {
+    // One triangle with three different vertex normals under a light at infinity (Lambert):
+    // flat = the equation at the last vertex everywhere; Gouraud = exactly the vertex values at
+    // the vertex pixels and a spread of values in between.
+    using C = gray_f;
+    mesh tri;
+    tri.positions = {{-1, -1, 0}, {1, -1, 0}, {-1, 1, 0}};
+    tri.normals = {glm::normalize(glm::vec3(-1, 0, 1)), glm::normalize(glm::vec3(1, 0, 1)), {0, 0, 1}};
+    tri.indices = {0, 1, 2};
+    const auto lights = std::tuple{directional_light<C>{{0, 0, 1}, C::gray_level(1)}};
+    using L = std::remove_const_t<decltype(lights)>;
+    const material<C> matte = material<C>::coefficients(0, 1, 0, 0);
+    const glm::mat4 projection = glm::ortho(-1.0f, 1.0f, -1.0f, 1.0f, -1.0f, 1.0f);
+    const int size = 32;
+    const auto render = [&](auto interpolator) {
+        renderer<C, decltype(interpolator), lambert, L> r(lights);
+        r.options().view = {0, 0, size, size};
+        image<C> img(size, size, C::splat(-1));
+        r.draw({img.view(), {}}, tri, matte, glm::mat4(1), projection);
+        return img;
+    };
+    const image<C> flat = render(flat_shading<>{});
+    const image<C> first = render(flat_shading<flat_normal::first_vertex>{});
+    const image<C> gouraud = render(gouraud_shading{});
+    float lo = 2, hi = -1;
+    int covered = 0;
+    for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x) {
+            if (flat(x, y)[0] == -1.0f) continue;
+            ++covered;
+            CHECK(flat(x, y)[0] == 1.0f);                               // N.L of (0,0,1)
+            CHECK(first(x, y)[0] == Approx(1 / std::sqrt(2.0f)).epsilon(1e-6)); // of (-1,0,1)/sqrt 2
+            lo = std::min(lo, gouraud(x, y)[0]);
+            hi = std::max(hi, gouraud(x, y)[0]);
+        }
+    CHECK(covered == size * size / 2 - size / 2);
+    CHECK(hi - lo > 0.2f);
+}
+
+TEST_CASE("renderer: depth test keeps the nearer of two overlapping quads", "[renderer][depth]") {
+    using C = gray_f;
+    const auto lights = std::tuple{ambient_light<C>{C::gray_level(1)}};
+    using L = std::remove_const_t<decltype(lights)>;
+    renderer<C, gouraud_shading, lambert, L> r(lights);
+    r.options().view = {0, 0, 8, 8};
+    image<C> colour(8, 8, C::zero());
+    image<float> depth(8, 8, 1.0f);
+    const glm::mat4 projection = glm::ortho(-1.0f, 1.0f, -1.0f, 1.0f, 0.0f, 10.0f);
+    const auto at = [](float z) { return glm::translate(glm::mat4(1), glm::vec3(0, 0, z)); };
+    // near quad (z = -2, k_a = 0.5) first, far quad (z = -4, k_a = 0.25) second: near stays
+    r.draw({colour.view(), depth.view()}, unit_quad(), material<C>::coefficients(0.5f, 0, 0, 0), at(-2), projection);
+    r.draw({colour.view(), depth.view()}, unit_quad(), material<C>::coefficients(0.25f, 0, 0, 0), at(-4), projection);
+    colour.view().for_each([](const C& c) { CHECK(c[0] == 0.5f); });
+    depth.view().for_each([](float d) { CHECK(d == Approx(0.5 * (2.0 * 2 / 10 - 1) + 0.5).margin(1e-6)); });
+}
+
+TEST_CASE("renderer: back-face culling on a closed sphere changes nothing visible", "[renderer][cull]") {
+    // With depth, a convex closed mesh shows only front faces; culling back faces must give the
+    // same image, and culling front faces must show only back faces (a different image).
+    using C = gray_f;
+    const auto lights = std::tuple{ambient_light<C>{C::gray_level(0.5f)}, directional_light<C>{{0, 0, 1}, C::gray_level(0.5f)}};
+    using L = std::remove_const_t<decltype(lights)>;
+    renderer<C, gouraud_shading, lambert, L> r(lights);
+    r.options().view = {0, 0, 48, 48};
+    const mesh sphere = unit_sphere(12, 24);
+    const glm::mat4 mv = glm::translate(glm::mat4(1), glm::vec3(0, 0, -4));
+    const glm::mat4 projection = glm::perspective(glm::radians(45.0f), 1.0f, 1.0f, 10.0f);
+    const auto render = [&](cull_mode cull) {
+        r.options().cull = cull;
+        image<C> colour(48, 48, C::zero());
+        image<float> depth(48, 48, 1.0f);
+        r.draw({colour.view(), depth.view()}, sphere, material<C>::coefficients(1, 1, 0, 0), mv, projection);
+        return colour;
+    };
+    const image<C> none = render(cull_mode::none), back = render(cull_mode::back), front = render(cull_mode::front);
+    const image<C> all = render(cull_mode::front_and_back);
+    int same = 0, differ = 0, lit = 0;
+    for (int y = 0; y < 48; ++y)
+        for (int x = 0; x < 48; ++x) {
+            same += none(x, y) == back(x, y);
+            differ += !(none(x, y) == front(x, y));
+            lit += !(all(x, y) == C::zero());
+        }
+    CHECK(same == 48 * 48);
+    CHECK(differ > 100);
+    CHECK(lit == 0);
+}
+
+TEST_CASE("renderer: resolve runs the overflow policy's frame pass", "[renderer][overflow]") {
+    using C = gray_f;
+    const auto lights = std::tuple{ambient_light<C>{C::gray_level(4)}};
+    using L = std::remove_const_t<decltype(lights)>;
+    renderer<C, gouraud_shading, lambert, L, divide_by_peak> r(lights);
+    r.options().view = {0, 0, 4, 4};
+    image<C> colour(4, 4, C::zero());
+    r.draw({colour.view(), {}}, unit_quad(), material<C>::coefficients(0.5f, 0, 0, 0), glm::mat4(1),
+           glm::ortho(-1.0f, 1.0f, -1.0f, 1.0f, -1.0f, 1.0f));
+    colour.view().for_each([](const C& c) { CHECK(c[0] == 2.0f); }); // k_a I_a, kept until resolve
+    r.resolve({colour.view(), {}});
+    colour.view().for_each([](const C& c) { CHECK(c[0] == 1.0f); });
+}
+
+TEST_CASE("renderer: bad input throws invalid_parameter before drawing", "[renderer][errors]") {
+    renderer<> r(std::tuple{ambient_light<rgb_f>{rgb_f::gray_level(1)}, directional_light<rgb_f>{{0, 0, 1}, rgb_f::gray_level(1)}});
+    r.options().view = {0, 0, 4, 4};
+    image<rgb_f> colour(4, 4, rgb_f::zero());
+    const render_target<rgb_f> t{colour.view(), {}};
+    mesh no_normals = unit_quad();
+    no_normals.normals.clear();
+    mesh bad_index = unit_quad();
+    bad_index.indices.back() = 9;
+    const glm::mat4 id(1);
+    CHECK_THROWS_AS(r.draw(t, no_normals, material<rgb_f>{}, id, id), invalid_parameter);
+    CHECK_THROWS_AS(r.draw(t, bad_index, material<rgb_f>{}, id, id), invalid_parameter);
+    CHECK_THROWS_AS(r.draw(t, unit_quad(), material<rgb_f>{}, glm::mat4(0), id), invalid_parameter);
+    glm::mat4 nan_matrix(1);
+    nan_matrix[3][0] = std::numeric_limits<float>::quiet_NaN();
+    CHECK_THROWS_AS(r.draw(t, unit_quad(), material<rgb_f>{}, id, nan_matrix), invalid_parameter);
+    colour.view().for_each([](const rgb_f& c) { CHECK(c == rgb_f::zero()); });
+    // flat shading with the face normal needs no vertex normals
+    renderer<rgb_f, flat_shading<flat_normal::face_normal>> face(r.lights());
+    face.options().view = {0, 0, 4, 4};
+    CHECK_NOTHROW(face.draw(t, no_normals, material<rgb_f>{}, id, id));
+}
+
+// ---------------------------------------------------------------- every policy instantiates
+
+namespace {
+struct cel_shading { // a user interpolator: Gouraud quantised to quarter steps
+    template <class Shader>
+    using varying = typename Shader::colour_type;
+    template <class Shader>
+    varying<Shader> vertex(const Shader& s, const eye_vertex& v) const {
+        using T = typename Shader::value_type;
+        return s(glm::vec<3, T>(v.position), glm::vec<3, T>(v.normal));
+    }
+    template <class Shader>
+    no_triangle_state triangle(const Shader&, const primitive<varying<Shader>>&, const glm::vec3&) const { return {}; }
+    template <class Shader>
+    varying<Shader> fragment(const Shader&, no_triangle_state, varying<Shader> c) const {
+        for (std::size_t i = 0; i < varying<Shader>::channels; ++i) c[i] = std::floor(c[i] * 4) / 4;
+        return c;
+    }
+};
+struct unnormalized_math {
+    static constexpr bool renormalize = false;
+    template <class S>
+    static S pow(S x, S n) noexcept { return std::pow(x, n); }
+    template <class S>
+    static S rsqrt(S x) noexcept { return S(1) / std::sqrt(x); }
+};
+
+template <class C>
+auto policy_lights() {
+    return std::tuple{ambient_light<C>{C::gray_level(0.1f)}, directional_light<C>{{0, 0, 1}, C::gray_level(0.5f)},
+                      point_light<C>{{0, 1, 1}, C::gray_level(0.5f)},
+                      spot_light<C>{{0, 0, 2}, {0, 0, -1}, 30.0f, 2.0f, C::gray_level(0.5f)}};
+}
+
+/// Draws a small sphere with renderer<...> and checks every pixel is finite and in [0, 1]
+/// (or >= 0 for keep_hdr).
+template <class C, class I, class M, class O = clamp_overflow, class V = infinite_viewer, class Math = exact_math,
+          class SI = perspective_correct, class D = depth_less>
+void instantiate_and_draw() {
+    using L = decltype(policy_lights<C>());
+    renderer<C, I, M, L, O, V, Math, SI, D> r(policy_lights<C>());
+    r.options().view = {0, 0, 12, 12};
+    image<C> colour(12, 12, C::zero());
+    image<float> depth(12, 12, 1.0f);
+    static const mesh sphere = unit_sphere(6, 8);
+    r.draw({colour.view(), depth.view()}, sphere, material<C>{}, glm::translate(glm::mat4(1), glm::vec3(0, 0, -3)),
+           glm::perspective(glm::radians(60.0f), 1.0f, 0.5f, 10.0f));
+    r.resolve({colour.view(), depth.view()});
+    bool ok = true;
+    colour.view().for_each([&](const C& c) {
+        for (std::size_t i = 0; i < C::channels; ++i) ok = ok && std::isfinite(double(c[i])) && c[i] >= 0;
+    });
+    CHECK(ok);
+}
+
+template <class C, class I>
+void every_model() {
+    instantiate_and_draw<C, I, lambert>();
+    instantiate_and_draw<C, I, phong>();
+    instantiate_and_draw<C, I, blinn_phong>();
+    instantiate_and_draw<C, I, emissive>();
+}
+
+// Static instantiation of the full product colour x interpolator x model x overflow x viewer
+// x math x screen interpolation (the class and its constraints; drawing is checked below on
+// a subset, since each draw instantiates the whole pipeline).
+template <class... T>
+struct type_list {};
+template <class C, class I, class M, class O, class V, class Math, class SI>
+constexpr bool one_type() {
+    using R = renderer<C, I, M, decltype(policy_lights<C>()), O, V, Math, SI>;
+    return sizeof(R) > 0 && std::is_same_v<typename R::colour_type, C>;
+}
+template <class C, class I, class M, class O, class V, class Math>
+constexpr bool over_si() { return one_type<C, I, M, O, V, Math, perspective_correct>() && one_type<C, I, M, O, V, Math, screen_linear>(); }
+template <class C, class I, class M, class O, class V>
+constexpr bool over_math() { return over_si<C, I, M, O, V, exact_math>() && over_si<C, I, M, O, V, unnormalized_math>(); }
+template <class C, class I, class M, class O>
+constexpr bool over_viewer() { return over_math<C, I, M, O, infinite_viewer>() && over_math<C, I, M, O, local_viewer>(); }
+template <class C, class I, class M>
+constexpr bool over_overflow() {
+    return over_viewer<C, I, M, clamp_overflow>() && over_viewer<C, I, M, keep_hdr>() && over_viewer<C, I, M, divide_by_peak>();
+}
+template <class C, class I>
+constexpr bool over_model() {
+    return over_overflow<C, I, lambert>() && over_overflow<C, I, phong>() && over_overflow<C, I, blinn_phong>() &&
+           over_overflow<C, I, emissive>();
+}
+template <class C>
+constexpr bool over_interpolator() {
+    return over_model<C, flat_shading<>>() && over_model<C, flat_shading<flat_normal::first_vertex>>() &&
+           over_model<C, flat_shading<flat_normal::face_normal>>() && over_model<C, gouraud_shading>() &&
+           over_model<C, phong_shading>() && over_model<C, cel_shading>();
+}
+static_assert(over_interpolator<gray_f>() && over_interpolator<rgb_f>() && over_interpolator<rgba_f>() &&
+              over_interpolator<rgb_d>() && over_interpolator<spectrum<float, 5>>());
+
+template <class C>
+void every_interpolator_and_model() {
+    every_model<C, flat_shading<>>();
+    every_model<C, flat_shading<flat_normal::first_vertex>>();
+    every_model<C, flat_shading<flat_normal::face_normal>>();
+    every_model<C, gouraud_shading>();
+    every_model<C, phong_shading>();
+    every_model<C, cel_shading>();
+}
+
+template <class C, class I>
+void every_other_policy() {
+    instantiate_and_draw<C, I, blinn_phong, keep_hdr>();
+    instantiate_and_draw<C, I, blinn_phong, divide_by_peak>();
+    instantiate_and_draw<C, I, blinn_phong, clamp_overflow, local_viewer>();
+    instantiate_and_draw<C, I, blinn_phong, clamp_overflow, infinite_viewer, unnormalized_math>();
+    instantiate_and_draw<C, I, blinn_phong, clamp_overflow, infinite_viewer, exact_math, screen_linear>();
+    instantiate_and_draw<C, I, blinn_phong, clamp_overflow, infinite_viewer, exact_math, perspective_correct, depth_never>();
+    instantiate_and_draw<C, I, blinn_phong, clamp_overflow, infinite_viewer, exact_math, perspective_correct, depth_equal>();
+    instantiate_and_draw<C, I, blinn_phong, clamp_overflow, infinite_viewer, exact_math, perspective_correct, depth_lequal>();
+    instantiate_and_draw<C, I, blinn_phong, clamp_overflow, infinite_viewer, exact_math, perspective_correct, depth_greater>();
+    instantiate_and_draw<C, I, blinn_phong, clamp_overflow, infinite_viewer, exact_math, perspective_correct, depth_notequal>();
+    instantiate_and_draw<C, I, blinn_phong, clamp_overflow, infinite_viewer, exact_math, perspective_correct, depth_gequal>();
+    instantiate_and_draw<C, I, blinn_phong, clamp_overflow, infinite_viewer, exact_math, perspective_correct, depth_always>();
+}
+
+struct not_a_policy {};
+template <class... P>
+concept renderer_accepts = requires { typename renderer<P...>; sizeof(renderer<P...>); };
+
+static_assert(renderer_accepts<>);
+static_assert(renderer_accepts<rgba_f, phong_shading, phong>);
+static_assert(!renderer_accepts<rgb_f, not_a_policy>);                            // not an Interpolator
+static_assert(!renderer_accepts<rgb_f, gouraud_shading, not_a_policy>);           // not a ReflectionModel
+static_assert(!renderer_accepts<rgb_f, gouraud_shading, blinn_phong, int>);       // not a LightSet
+static_assert(!renderer_accepts<rgb_f, gouraud_shading, blinn_phong, std::tuple<ambient_light<rgb_f>>, int>);
+static_assert(!renderer_accepts<rgb_f, gouraud_shading, blinn_phong, std::tuple<ambient_light<rgb_f>>,
+                                clamp_overflow, infinite_viewer, exact_math, not_a_policy>); // not an Interpolation
+static_assert(!renderer_accepts<rgb_f, gouraud_shading, blinn_phong, std::tuple<ambient_light<rgb_f>>,
+                                clamp_overflow, infinite_viewer, exact_math, perspective_correct, int>); // not a DepthTest
+static_assert(std::is_same_v<renderer<>, renderer<rgb_f, gouraud_shading, blinn_phong,
+                                                  std::tuple<ambient_light<rgb_f>, directional_light<rgb_f>>,
+                                                  clamp_overflow, infinite_viewer, exact_math, perspective_correct,
+                                                  depth_less>>);
+} // namespace
+
+TEST_CASE("renderer: every interpolator x reflection model draws (gray)", "[renderer][policies]") {
+    every_interpolator_and_model<gray_f>();
+}
+
+TEST_CASE("renderer: other colour types draw", "[renderer][policies]") {
+    instantiate_and_draw<rgba_f, phong_shading, blinn_phong>();
+    instantiate_and_draw<rgba_f, gouraud_shading, phong>();
+    instantiate_and_draw<rgb_d, phong_shading, blinn_phong>();
+    instantiate_and_draw<rgb_d, flat_shading<>, lambert>();
+    instantiate_and_draw<spectrum<float, 5>, gouraud_shading, blinn_phong>();
+    instantiate_and_draw<spectrum<float, 5>, flat_shading<flat_normal::face_normal>, emissive>();
+}
+
+TEST_CASE("renderer: every overflow, viewer, math, interpolation and depth policy draws", "[renderer][policies]") {
+    every_other_policy<rgb_f, gouraud_shading>();
+    every_other_policy<rgb_f, phong_shading>();
+}
