@@ -292,6 +292,16 @@ def main():
                   f"{fmt(r['rmse_hdr']) if r else '-'} | {fmt(ratio1)} | {fmt(ratio2)} |")
     md.append("")
 
+    # ---------------- fixed cost of a frame
+    clears = [n for n in sorted(set(peer1) | set(peer2)) if n.endswith("/clear_only")]
+    if clears:
+        md.append("## Clear-only frames (llvmpipe: glClear + glFinish, i.e. clear + copy-out to the user's buffer)\n")
+        md.append("| benchmark | ms/frame (1 thr) | ms/frame (2 thr) |")
+        md.append("|---|---|---|")
+        for n in clears:
+            md.append(f"| {n} | {fmt(peer1.get(n, (None,))[0])} | {fmt(peer2.get(n, (None,))[0])} |")
+        md.append("")
+
     # ---------------- malloc effect
     if peer_default:
         md.append("## glibc's default malloc vs the tuned peer (llvmpipe, 2 threads)\n")
@@ -354,6 +364,13 @@ def main():
                 pts.append((illum[name][0], r["rmse_8bit"], config, "illum"))
         panels.append((f"1920x1080, {tess}, one directional light", pts))
     write_svg(a.out_svg, panels)
+    md.append("## Pareto fronts\n")
+    for title, pts in panels:
+        front = pareto(pts)
+        if front:
+            md.append(f"- {title}: " + ", ".join(
+                f"{p[2]} ({'llvmpipe' if p[3] == 'peer' else 'illum'}, {fmt(p[0])} ms, RMSE {fmt(p[1])})" for p in front))
+    md.append("")
     md.append("## Figure\n")
     md.append(f"![error vs time per frame]({os.path.basename(a.out_svg)})\n")
     md.append("8-bit RMSE against the exact reference vs ms/frame at 1920x1080 (llvmpipe at 1 thread), log-log; "

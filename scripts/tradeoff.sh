@@ -2,8 +2,9 @@
 # One command for the speed/accuracy report: builds the peer (Mesa llvmpipe via OSMesa), illum's
 # frame benchmarks and the accuracy tool in Release, runs them (llvmpipe at 1 and 2 threads,
 # Google Benchmark JSON), and writes docs/tradeoff.md and docs/tradeoff.svg (scripts/tradeoff.py).
-# Takes about 5-10 minutes on 2 cores. Environment: BUILD_DIR (default build/tradeoff),
-# JOBS (default 2), MIN_TIME (benchmark seconds per repetition, default 0.2), QUICK=1 (smaller run).
+# Takes about 8-10 minutes on 2 cores plus the first build (~5 minutes). Environment: BUILD_DIR
+# (default build/tradeoff), JOBS (default 2), MIN_TIME (benchmark seconds per repetition, default
+# 0.2), ACCURACY_WIDTH/ACCURACY_HEIGHT (default 960x540), QUICK=1 (1080p and 20k triangles only).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${BUILD_DIR:-build/tradeoff}
@@ -12,8 +13,10 @@ min_time=${MIN_TIME:-0.2}
 out=$build/tradeoff
 mkdir -p "$out" docs
 
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DILLUM_BUILD_BENCHMARKS=ON -DILLUM_BUILD_TESTS=OFF \
-      -DILLUM_BUILD_EXAMPLES=OFF -DILLUM_WITH_MESA=ON > "$out/cmake.log"
+fresh=()
+if [[ ! -f "$build/CMakeCache.txt" ]]; then fresh=(-DILLUM_BUILD_TESTS=OFF -DILLUM_BUILD_EXAMPLES=OFF); fi
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DILLUM_BUILD_BENCHMARKS=ON -DILLUM_WITH_MESA=ON "${fresh[@]}" \
+      > "$out/cmake.log"
 targets="peer_bench accuracy_report"
 if cmake --build "$build" --target help | grep -q '\btrade_bench\b'; then targets="$targets trade_bench"; fi
 cmake --build "$build" --target $targets -j "$jobs"
@@ -21,12 +24,14 @@ cmake --build "$build" --target $targets -j "$jobs"
 export MESA_SHADER_CACHE_DISABLE=true
 bench_args=(--benchmark_format=json --benchmark_min_time="$min_time" --benchmark_repetitions=3
             --benchmark_report_aggregates_only=true)
-quick_args=()
+# accuracy images at 960x540 (a quarter of the benchmark frames' pixels) keep the run short;
+# the per-pixel error figures do not depend on the resolution except at the silhouette.
+accuracy_args=(--width "${ACCURACY_WIDTH:-960}" --height "${ACCURACY_HEIGHT:-540}")
 filter=.
-if [[ "${QUICK:-0}" == 1 ]]; then quick_args=(--quick); filter='1920x1080'; fi
+if [[ "${QUICK:-0}" == 1 ]]; then accuracy_args+=(--quick); filter='1920x1080'; fi
 
 echo "== accuracy" >&2
-"$build/bench/accuracy_report" "${quick_args[@]}" > "$out/accuracy.json"
+"$build/bench/accuracy_report" "${accuracy_args[@]}" > "$out/accuracy.json"
 
 # llvmpipe reads LP_NUM_THREADS once, at the first context: one process per thread count.
 # peer_bench raises glibc's malloc trim/mmap thresholds itself (mallopt); --peer_default_malloc

@@ -3,7 +3,9 @@
 // Blinn-Phong and illum's renderer configurations, per tessellation and light set, plus the
 // extremes (grazing angles, shininess 1 / 128 / 1e4, scene scale 1e-4 .. 1e6, 1e6 offset).
 //
-// usage: accuracy_report [--width W] [--height H] [--quick] > accuracy.json
+// usage: accuracy_report [--width W] [--height H] [--quick] [--dump DIR] > accuracy.json
+// --quick: the 20k-triangle sphere only; --dump: binary PPM images of the one-light 20k scene
+// (reference and every configuration) into DIR, for looking at.
 #include "peer.hpp"
 
 #include <cstdio>
@@ -36,6 +38,22 @@ std::vector<variant> extreme_variants() {
     return v;
 }
 
+void write_ppm(const std::string& path, const illum::image<illum::rgba8>& img) {
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    if (!f) {
+        std::fprintf(stderr, "accuracy_report: cannot write %s\n", path.c_str());
+        return;
+    }
+    std::fprintf(f, "P6\n%d %d\n255\n", img.width(), img.height());
+    for (int y = 0; y < img.height(); ++y)
+        for (int x = 0; x < img.width(); ++x) {
+            const illum::rgba8 p = img(x, y);
+            const unsigned char rgb[3] = {p.r, p.g, p.b};
+            std::fwrite(rgb, 1, 3, f);
+        }
+    std::fclose(f);
+}
+
 void print_stats(std::FILE* out, const peer::error_stats& e) {
     auto num = [&](const char* key, double x, bool comma = true) {
         if (x == x)
@@ -59,12 +77,14 @@ void print_stats(std::FILE* out, const peer::error_stats& e) {
 int main(int argc, char** argv) {
     int width = 1920, height = 1080;
     bool quick = false;
+    std::string dump;
     for (int i = 1; i < argc; ++i) {
         if (!std::strcmp(argv[i], "--width") && i + 1 < argc) width = std::atoi(argv[++i]);
         else if (!std::strcmp(argv[i], "--height") && i + 1 < argc) height = std::atoi(argv[++i]);
         else if (!std::strcmp(argv[i], "--quick")) quick = true;
+        else if (!std::strcmp(argv[i], "--dump") && i + 1 < argc) dump = argv[++i];
         else {
-            std::fprintf(stderr, "usage: %s [--width W] [--height H] [--quick]\n", argv[0]);
+            std::fprintf(stderr, "usage: %s [--width W] [--height H] [--quick] [--dump DIR]\n", argv[0]);
             return 2;
         }
     }
@@ -107,8 +127,11 @@ int main(int argc, char** argv) {
         illum::image<std::uint8_t> grazing(width, height, 0);
         for (int y = 0; y < height; ++y)
             for (int x = 0; x < width; ++x) grazing(x, y) = std::abs(n_dot_l(x, y)) < 1e-3 ? 1 : 0;
+        const bool dumping = !dump.empty() && lights == peer::light_setup::dir1;
+        if (dumping) write_ppm(dump + "/reference.ppm", ref.ldr);
         for (const auto& t : tess)
             systems.for_each(s, t, [&](const peer::config& c, const peer::frame& f) {
+                if (dumping && t.stacks == peer::tess_20k.stacks) write_ppm(dump + "/" + c.name + ".ppm", f.ldr);
                 emit("base", s, t, c, peer::compare(ref, f), "all");
                 if (lights == peer::light_setup::dir1)
                     emit("grazing", s, t, c, peer::compare(ref, f, &grazing), "|N.L|<1e-3");
