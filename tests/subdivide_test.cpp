@@ -226,3 +226,85 @@ TEST_CASE("Loop boundary, corner and crease rules", "[subdivide]") {
     const mesh g = loop_subdivide(plane_grid(2, 2, 4, 4), 2);
     for (const auto& p : g.positions) CHECK(p.y == 0.0f);
 }
+
+TEST_CASE("silhouette_edges: outlines of a cube and loops on a sphere", "[subdivide]") {
+    const mesh c = weld_vertices(cube(1.0f), 0.0f);
+    // from the +Z axis only the +Z face's two triangles face the eye: its 4 sides are the outline
+    auto front = silhouette_edges(c, {0, 0, 10});
+    CHECK(front.size() == 4);
+    for (const mesh_edge& e : front) {
+        CHECK(c.positions[e.first].z == 1.0f);
+        CHECK(c.positions[e.second].z == 1.0f);
+    }
+    // from a corner direction three faces face the eye: a hexagonal outline
+    CHECK(silhouette_edges(c, {10, 10, 10}).size() == 6);
+    // on a closed mesh the outline is a union of loops: every vertex has even degree
+    const mesh s = icosphere(1.0f, 2);
+    const auto outline = silhouette_edges(s, {0.3f, 0.2f, 6.0f});
+    REQUIRE_FALSE(outline.empty());
+    std::vector<int> degree(s.positions.size(), 0);
+    for (const mesh_edge& e : outline) {
+        CHECK(e.first < e.second);
+        ++degree[e.first];
+        ++degree[e.second];
+    }
+    for (int d : degree) CHECK(d % 2 == 0);
+    CHECK_THROWS_WITH(silhouette_edges(s, {NAN, 0, 0}), Catch::Contains("eye"));
+}
+
+TEST_CASE("subdivide_silhouette: red-green closure by hand", "[subdivide]") {
+    // A = (0,1,2) faces the eye at (0,0,10), B = (1,0,3) is folded under it and faces away, so
+    // edge (0,1) is on the silhouette: A and B split 1-to-4. C = (2,1,4) faces the eye and
+    // shares edge (1,2) with A: one split edge, so it is bisected.
+    mesh m;
+    m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.5f, 1, -0.1f}, {1, 1, 0}};
+    m.indices = {0, 1, 2, 1, 0, 3, 2, 1, 4};
+    const mesh s = subdivide_silhouette(m, {0, 0, 10});
+    // split edges in key order (0,1) (0,2) (0,3) (1,2) (1,3) -> vertices 5..9; (1,4), (2,4) stay
+    REQUIRE(s.positions.size() == 10);
+    CHECK(s.positions[5] == glm::vec3(0.5f, 0, 0));
+    CHECK(s.positions[8] == glm::vec3(0.5f, 0.5f, 0));
+    const std::vector<std::uint32_t> expected{0, 5, 6, 5, 1, 8, 6, 8, 2, 5, 8, 6,  // A
+                                              1, 5, 9, 5, 0, 7, 9, 7, 3, 5, 7, 9,  // B
+                                              2, 8, 4, 8, 1, 4};                  // C bisected
+    CHECK(s.indices == expected);
+    const edge_statistics e = compute_edge_statistics(s);
+    CHECK(e.inconsistent_edges == 0);
+    CHECK(e.non_manifold_edges == 0);
+    // a viewer from whom nothing is on the outline changes nothing
+    mesh flat = plane_grid(1, 1, 2, 2);
+    CHECK(subdivide_silhouette(flat, {0, 5, 0}, 3).indices == flat.indices);
+}
+
+TEST_CASE("subdivide_silhouette smooths the outline like uniform subdivision, at a fraction of the cost",
+          "[subdivide]") {
+    const glm::vec3 eye(0.3f, 0.2f, 6.0f);
+    const sphere_projection onto(glm::vec3(0), 1.0f);
+    const auto sag = [&](const mesh& m) { // how far the outline's edges dip inside the sphere
+        double worst = 0;
+        for (const mesh_edge& e : silhouette_edges(m, eye))
+            worst = std::max(worst, 1 - glm::length(0.5 * (glm::dvec3(m.positions[e.first]) + glm::dvec3(m.positions[e.second]))));
+        return worst;
+    };
+    const mesh base = icosphere(1.0f, 1);
+    double previous = sag(base);
+    for (std::uint32_t level = 1; level <= 4; ++level) {
+        INFO("level " << level);
+        const mesh s = subdivide_silhouette(base, eye, level, onto);
+        const mesh uniform = icosphere(1.0f, 1 + level);
+        CHECK(compute_edge_statistics(s).watertight());
+        for (std::size_t v = 0; v < s.positions.size(); ++v) {
+            CHECK(glm::length(glm::dvec3(s.positions[v])) == Approx(1.0).epsilon(1e-6));
+            CHECK(glm::length(glm::dvec3(s.normals[v]) - glm::dvec3(s.positions[v])) <= 1e-6);
+        }
+        // outline edges halve per level: the sag 1 - cos(theta/2) quarters
+        const double now = sag(s);
+        CHECK(previous / now >= 3.5);
+        CHECK(now <= 1.05 * sag(uniform));
+        CHECK(s.triangle_count() < uniform.triangle_count());
+        // the refined band is O(outline length), uniform refinement O(area): by level 4 the
+        // silhouette version needs under a tenth of the triangles
+        if (level == 4) CHECK(10 * s.triangle_count() < uniform.triangle_count());
+        previous = now;
+    }
+}

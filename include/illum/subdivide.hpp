@@ -1,5 +1,6 @@
-// Subdivision surfaces that cure polygonal silhouettes: midpoint subdivision (optionally
-// projected onto a sphere) and Loop subdivision, both with shared, deduplicated edge vertices.
+// Subdivision that cures polygonal silhouettes: midpoint subdivision (optionally projected onto
+// a sphere), view-dependent refinement along the silhouette only, and Loop subdivision, all
+// with shared, deduplicated edge vertices (no T-junctions).
 #pragma once
 
 #include <algorithm>
@@ -171,6 +172,140 @@ mesh midpoint_subdivide(const mesh& input, std::uint32_t levels = 1, const P& pr
             for (std::size_t v = 0; v < m.positions.size(); ++v)
                 m.normals[v] = glm::vec3(projection.normal(detail::to_dvec(m.positions[v])));
         }
+    }
+    return m;
+}
+
+/// An edge of a mesh by its two vertex indices, `first < second`.
+struct mesh_edge {
+    std::uint32_t first, second;
+    bool operator==(const mesh_edge&) const = default;
+};
+
+namespace detail {
+/// Whether triangle t faces a viewer at `eye`: (eye - a) . ((b - a) x (c - a)) > 0.
+inline bool faces_eye(const mesh& m, std::size_t t, const glm::dvec3& eye) noexcept {
+    const glm::dvec3 a = to_dvec(m.positions[m.indices[3 * t]]);
+    const glm::dvec3 b = to_dvec(m.positions[m.indices[3 * t + 1]]);
+    const glm::dvec3 c = to_dvec(m.positions[m.indices[3 * t + 2]]);
+    return glm::dot(eye - a, glm::cross(b - a, c - a)) > 0.0;
+}
+inline glm::dvec3 checked_eye(const glm::vec3& eye, const char* where) {
+    detail::require(detail::is_finite(eye.x) && detail::is_finite(eye.y) && detail::is_finite(eye.z), where,
+                    "eye must be finite");
+    return to_dvec(eye);
+}
+} // namespace detail
+
+/// The silhouette (contour) edges of a mesh seen from the point `eye`: edges shared by exactly
+/// two triangles of which one faces the eye and the other does not (a triangle (a, b, c)
+/// faces the eye when (eye - a) . ((b - a) x (c - a)) > 0). These are the edges that draw the
+/// polygonal outline the seed complains about. On a closed mesh they form closed loops. In
+/// increasing (first, second) order. Rules (invalid_parameter): eye finite; the mesh valid.
+inline std::vector<mesh_edge> silhouette_edges(const mesh& m, const glm::vec3& eye) {
+    m.validate();
+    const glm::dvec3 viewer = detail::checked_eye(eye, "silhouette_edges");
+    const detail::edge_table edges = detail::build_edge_table(m);
+    std::vector<mesh_edge> result;
+    for (std::size_t e = 0; e < edges.keys.size(); ++e) {
+        if (edges.uses(e) != 2) continue;
+        const std::size_t f = edges.use_corners[edges.use_offsets[e]] / 3;
+        const std::size_t g = edges.use_corners[edges.use_offsets[e] + 1] / 3;
+        if (detail::faces_eye(m, f, viewer) != detail::faces_eye(m, g, viewer))
+            result.push_back({edges.first(e), edges.second(e)});
+    }
+    return result;
+}
+
+/// View-dependent subdivision, the seed's cheaper remedy for polygonal silhouettes: only the
+/// triangles on a silhouette edge seen from `eye` are split 1-to-4 (as midpoint_subdivide), and
+/// the refinement is closed so the mesh stays conforming (red-green refinement): a triangle with
+/// two or three split edges is split 1-to-4 too, one with a single split edge (a, b) at
+/// midpoint m is bisected into (a, m, c), (m, b, c). No T-junctions, winding kept. Repeated
+/// `levels` times, the silhouette recomputed each time. Every vertex goes through `projection`
+/// (sphere_projection puts them on the sphere, so the outline converges while the interior stays
+/// coarse); normals as in midpoint_subdivide (set by the projection, else interpolated when
+/// present).
+/// Bisected triangles get thinner with repeated levels (the usual price of green closure).
+/// Rules (invalid_parameter): eye finite; the mesh valid; levels <= 12 and the result within
+/// 32-bit indices.
+template <SubdivisionProjection P = no_projection>
+mesh subdivide_silhouette(const mesh& input, const glm::vec3& eye, std::uint32_t levels = 1, const P& projection = {}) {
+    input.validate();
+    const glm::dvec3 viewer = detail::checked_eye(eye, "subdivide_silhouette");
+    detail::require_subdivision_fits(input, levels, "subdivide_silhouette");
+    mesh m = input;
+    if constexpr (!std::is_same_v<P, no_projection>) {
+        for (auto& p : m.positions) p = glm::vec3(projection.project(detail::to_dvec(p)));
+        if constexpr (P::sets_normals) {
+            m.normals.resize(m.positions.size());
+            for (std::size_t v = 0; v < m.positions.size(); ++v)
+                m.normals[v] = glm::vec3(projection.normal(detail::to_dvec(m.positions[v])));
+        }
+    }
+    for (std::uint32_t level = 0; level < levels; ++level) {
+        const detail::edge_table edges = detail::build_edge_table(m);
+        const std::size_t triangles = m.triangle_count();
+        std::vector<char> split(edges.keys.size(), 0), red(triangles, 0);
+        for (std::size_t e = 0; e < edges.keys.size(); ++e) {
+            if (edges.uses(e) != 2) continue;
+            const std::size_t f = edges.use_corners[edges.use_offsets[e]] / 3;
+            const std::size_t g = edges.use_corners[edges.use_offsets[e] + 1] / 3;
+            if (detail::faces_eye(m, f, viewer) != detail::faces_eye(m, g, viewer)) red[f] = red[g] = 1;
+        }
+        // closure: red triangles split all their edges; two split edges make a triangle red
+        for (bool changed = true; changed;) {
+            changed = false;
+            for (std::size_t t = 0; t < triangles; ++t)
+                if (red[t])
+                    for (int k = 0; k < 3; ++k) split[edges.corner_edge[3 * t + k]] = 1;
+            for (std::size_t t = 0; t < triangles; ++t) {
+                if (red[t]) continue;
+                int count = 0;
+                for (int k = 0; k < 3; ++k) count += split[edges.corner_edge[3 * t + k]];
+                if (count >= 2) {
+                    red[t] = 1;
+                    changed = true;
+                }
+            }
+        }
+        std::vector<std::uint32_t> midpoint(edges.keys.size(), 0);
+        for (std::size_t e = 0; e < edges.keys.size(); ++e) {
+            if (!split[e]) continue;
+            const std::uint32_t a = edges.first(e), b = edges.second(e);
+            midpoint[e] = std::uint32_t(m.positions.size());
+            const glm::dvec3 mid = projection.project(0.5 * (detail::to_dvec(m.positions[a]) + detail::to_dvec(m.positions[b])));
+            m.positions.push_back(glm::vec3(mid));
+            if constexpr (P::sets_normals) {
+                m.normals.push_back(glm::vec3(projection.normal(mid)));
+            } else if (!m.normals.empty()) {
+                const glm::dvec3 sum = detail::to_dvec(m.normals[a]) + detail::to_dvec(m.normals[b]);
+                const double length = glm::length(sum);
+                m.normals.push_back(length > 1e-12 ? glm::vec3(sum / length) : m.normals[a]);
+            }
+        }
+        std::vector<std::uint32_t> indices;
+        indices.reserve(4 * m.indices.size());
+        for (std::size_t t = 0; t < triangles; ++t) {
+            const std::uint32_t v[3] = {m.indices[3 * t], m.indices[3 * t + 1], m.indices[3 * t + 2]};
+            if (red[t]) {
+                const std::uint32_t ab = midpoint[edges.corner_edge[3 * t]], bc = midpoint[edges.corner_edge[3 * t + 1]],
+                                    ca = midpoint[edges.corner_edge[3 * t + 2]];
+                for (std::uint32_t i : {v[0], ab, ca, ab, v[1], bc, ca, bc, v[2], ab, bc, ca}) indices.push_back(i);
+                continue;
+            }
+            int k = 0;
+            while (k < 3 && !split[edges.corner_edge[3 * t + k]]) ++k;
+            if (k == 3) {
+                for (std::uint32_t i : v) indices.push_back(i);
+                continue;
+            }
+            // split edge from v[k] to v[k+1]; c is the opposite vertex
+            const std::uint32_t a = v[k], b = v[(k + 1) % 3], c = v[(k + 2) % 3];
+            const std::uint32_t mid = midpoint[edges.corner_edge[3 * t + k]];
+            for (std::uint32_t i : {a, mid, c, mid, b, c}) indices.push_back(i);
+        }
+        m.indices.swap(indices);
     }
     return m;
 }
