@@ -154,3 +154,20 @@ TEST_CASE("split_creases checks its crease angle", "[mesh_normals]") {
     CHECK_THROWS_AS(split_creases(m, std::nan("")), invalid_parameter);
     CHECK_NOTHROW(split_creases(m, pi));
 }
+
+TEST_CASE("facet_mesh gives every triangle its own vertices and face normal", "[mesh_normals]") {
+    mesh m = split_fan();
+    m.indices.insert(m.indices.end(), {0, 1, 1}); // collapsed: fallback normal
+    const mesh f = facet_mesh(m);
+    REQUIRE(f.positions.size() == 12);
+    for (std::uint32_t i = 0; i < 12; ++i) {
+        CHECK(f.indices[i] == i);
+        CHECK(f.positions[i] == m.positions[m.indices[i]]);
+    }
+    const glm::vec3 expected[4] = {{0, 0, 1}, {0, 0, 1}, {1, 0, 0}, fallback_normal};
+    for (std::size_t t = 0; t < 4; ++t)
+        for (int k = 0; k < 3; ++k) CHECK(f.normals[3 * t + k] == expected[t]);
+    // the enclosed volume of a closed mesh is unchanged by unsharing
+    const mesh s = icosphere(1.0f, 1);
+    CHECK(signed_volume(facet_mesh(s)) == Approx(signed_volume(s)).epsilon(1e-12));
+}

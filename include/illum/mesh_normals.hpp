@@ -1,6 +1,6 @@
 // Face and vertex normals of triangle meshes: geometric face normals, vertex normals averaged
-// over the faces sharing a vertex (uniform, area or angle weighting policies), and splitting
-// vertices along creases so sharp edges stay sharp while smooth regions stay smooth.
+// over the faces sharing a vertex (uniform, area or angle weighting policies), faceted meshes
+// for flat shading, and splitting vertices along creases so sharp edges stay sharp.
 #pragma once
 
 #include <algorithm>
@@ -199,6 +199,26 @@ template <NormalWeighting W = uniform_weighting>
 mesh with_vertex_normals(mesh m, W weighting = {}) {
     m.normals = vertex_normals(m, weighting);
     return m;
+}
+
+/// Flat (faceted) shading data, the seed's constant shading: every triangle gets three vertices
+/// of its own carrying its face normal, so any interpolation reproduces one normal per polygon
+/// (GL's flat shade model without relying on the provoking vertex). 3F vertices, triangle t
+/// uses 3t, 3t+1, 3t+2 in its original winding; a degenerate triangle gets fallback_normal.
+inline mesh facet_mesh(const mesh& m) {
+    m.validate();
+    const auto normals = face_normals(m);
+    mesh result;
+    result.positions.reserve(m.indices.size());
+    result.normals.reserve(m.indices.size());
+    result.indices.reserve(m.indices.size());
+    for (std::size_t corner = 0; corner < m.indices.size(); ++corner) {
+        const glm::vec3 n = normals[corner / 3];
+        result.positions.push_back(m.positions[m.indices[corner]]);
+        result.normals.push_back(n == glm::vec3(0.0f) ? fallback_normal : n);
+        result.indices.push_back(std::uint32_t(corner));
+    }
+    return result;
 }
 
 /// Splits vertices along creases (the seed's "unrepresentative vertex normals" remedy).
