@@ -41,11 +41,11 @@ struct no_projection {
 /// with the radial unit normal (p' - center) / radius. A point exactly at the centre goes to
 /// center + (0, 0, radius) (the direction is undefined there; never NaN).
 /// Rules (invalid_parameter): center finite, radius finite and > 0.
-struct sphere_projection {
+class sphere_projection {
+public:
     static constexpr bool sets_normals = true;
-    glm::dvec3 center{0.0};
-    double radius = 1.0;
 
+    /// The unit sphere at the origin.
     sphere_projection() = default;
     sphere_projection(const glm::vec3& center_, float radius_) : center(detail::to_dvec(center_)), radius(radius_) {
         detail::require(detail::is_finite(center_.x) && detail::is_finite(center_.y) && detail::is_finite(center_.z),
@@ -59,6 +59,10 @@ struct sphere_projection {
         return length > 0.0 && detail::is_finite(length) ? d / length : glm::dvec3(0.0, 0.0, 1.0);
     }
     glm::dvec3 project(const glm::dvec3& p) const noexcept { return center + radius * normal(p); }
+
+private:
+    glm::dvec3 center{0.0};
+    double radius = 1.0;
 };
 
 namespace detail {
