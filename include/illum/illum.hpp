@@ -3,6 +3,7 @@
 
 #include "color.hpp"
 #include "error.hpp"
+#include "fast_math.hpp"
 #include "illumination.hpp"
 #include "image.hpp"
 #include "light.hpp"

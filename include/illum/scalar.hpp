@@ -58,4 +58,38 @@ constexpr S abs(S a) noexcept { return a < S(0) ? -a : a; }
 template <std::floating_point S>
 constexpr S positive_part(S a) noexcept { return a > S(0) ? a : S(0); }
 
+/// A SIMD batch scalar: its scalar_traits specialisation supplies the lane-wise operations
+/// as static members (see simd.hpp). The forwarding overloads below are declared here, before
+/// any shading template, so ordinary lookup in illum:: finds them for every batch type whether
+/// or not the batch header was included first (argument-dependent lookup would only search
+/// the batch's own namespace).
+template <class S>
+concept BatchScalar = requires(const S& a, const mask_t<S>& m) {
+    { scalar_traits<S>::select(m, a, a) } -> std::convertible_to<S>;
+    { scalar_traits<S>::max(a, a) } -> std::convertible_to<S>;
+    { scalar_traits<S>::min(a, a) } -> std::convertible_to<S>;
+    { scalar_traits<S>::abs(a) } -> std::convertible_to<S>;
+    { scalar_traits<S>::sqrt(a) } -> std::convertible_to<S>;
+    { scalar_traits<S>::positive_part(a) } -> std::convertible_to<S>;
+};
+
+/// Lane-wise m ? a : b.
+template <BatchScalar S>
+constexpr S select(const mask_t<S>& m, const S& a, const S& b) noexcept { return scalar_traits<S>::select(m, a, b); }
+/// Lane-wise max(a, b).
+template <BatchScalar S>
+constexpr S max(const S& a, const S& b) noexcept { return scalar_traits<S>::max(a, b); }
+/// Lane-wise min(a, b).
+template <BatchScalar S>
+constexpr S min(const S& a, const S& b) noexcept { return scalar_traits<S>::min(a, b); }
+/// Lane-wise |a|.
+template <BatchScalar S>
+constexpr S abs(const S& a) noexcept { return scalar_traits<S>::abs(a); }
+/// Lane-wise square root.
+template <BatchScalar S>
+inline S sqrt(const S& a) noexcept { return scalar_traits<S>::sqrt(a); }
+/// Lane-wise max(a, 0) with NaN lanes mapped to 0.
+template <BatchScalar S>
+constexpr S positive_part(const S& a) noexcept { return scalar_traits<S>::positive_part(a); }
+
 } // namespace illum

@@ -1,0 +1,15 @@
+# Kernel area: fast math policies and the SIMD batch scalar.
+illum_add_test(fast_math_test)
+
+# The batch and the scalar path must run the same IEEE operations lane by lane, so the
+# comparison is made without FMA contraction (which the compiler may apply differently to the
+# two paths). simd_test uses the default target ISA (SSE2: 4 float lanes); simd_native_test
+# the build machine's (AVX-512 here: 16 lanes), the configuration the benchmarks measure.
+illum_add_test(simd_test)
+target_compile_options(simd_test PRIVATE -ffp-contract=off)
+illum_add_test(simd_native_test simd_test.cpp)
+target_compile_options(simd_native_test PRIVATE -ffp-contract=off -march=native)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 warns inside its own avx512fintrin.h (_mm512_undefined_ps) when inlining sqrt.
+  target_compile_options(simd_native_test PRIVATE -Wno-uninitialized)
+endif()
