@@ -81,7 +81,7 @@ static_assert(provoking_slot_v<gouraud_shading> == 2 && !uses_vertex_normals_v<f
 
 } // namespace
 
-TEMPLATE_TEST_CASE("Gouraud: vertex() is the equation at the vertex, fragment() the interpolated colour",
+TEMPLATE_TEST_CASE("Gouraud: vertex() is the equation at the vertex and fragment() the interpolated colour",
                    "[interpolate][gouraud]", float, double) {
     using T = TestType;
     const auto shader = make_shader(test_material<T>(), lights_for<T>());

@@ -80,7 +80,7 @@ void draw_window_triangle(counted_target& t, const raster_options& o, glm::vec2 
 
 } // namespace
 
-TEST_CASE("top-left rule: centres on a bottom, left and diagonal edge", "[raster][fill_rule]") {
+TEST_CASE("top-left rule: centres on a bottom and a left and a diagonal edge", "[raster][fill_rule]") {
     // window (y up): legs on x = 1.5 and y = 1.5 through pixel centres, hypotenuse x + y = 7.
     // In the image (y down) the leg y_w = 1.5 is a BOTTOM edge (interior above), x = 1.5 a LEFT
     // edge, the hypotenuse a RIGHT edge. top_left owns only the left one; bottom_left also the
@@ -500,6 +500,9 @@ TEST_CASE("degenerate and hostile triangles write only inside the target", "[ras
         {cv(1, 1, 0, 1e-38f), cv(-1, 1, 0, 1e-38f), cv(0, -1, 0, 1e-38f)},      // w denormal-ish
         {cv(-1, -1, -huge, huge), cv(1, -1, huge, huge), cv(0, 1, 0, huge)},    // huge w
         {cv(-3, -1, 0, 1), cv(3, -1, 0, 1), cv(0, 1, 0, 1e-6f)},                // vertex near infinity
+        {cv(0, 0, 0, huge), cv(1, 0, 0, -huge), cv(0, 1, 0, 1)},                // w = +-1e30: cut w cancels
+        {cv(5, 3, 0, big), cv(-7, 1, 0, -big), cv(2, -9, 0, -big)},              // w = +-FLT_MAX
+        {cv(huge, -huge, 0, 1), cv(0.5f, 0, 0, -1), cv(0, huge, huge, huge)},    // mixed
     };
     for (int size : {0, 1, 5, 37}) {
         for (int view_case = 0; view_case < 3; ++view_case) {
@@ -643,7 +646,7 @@ TEST_CASE("depth tests follow glDepthFunc", "[raster][depth]") {
     }
 }
 
-TEST_CASE("depth range mapping, screen-linear depth, and no test without a depth view", "[raster][depth]") {
+TEST_CASE("depth range mapping and screen-linear depth and no test without a depth view", "[raster][depth]") {
     // glDepthRange(0.2, 0.6): z_w = z_ndc * 0.2 + 0.4. A tilted triangle's depth is affine in
     // window space: z_w(x, y) evaluated at pixel centres, tolerance 1e-6.
     const int size = 32;
@@ -673,7 +676,7 @@ TEST_CASE("depth range mapping, screen-linear depth, and no test without a depth
     CHECK(drawn == 496);
 }
 
-TEST_CASE("culling by facing and winding, facing reported to setup", "[raster][cull]") {
+TEST_CASE("culling by facing and winding and the facing reported to setup", "[raster][cull]") {
     // window (y up): (1,1) (7,1) (1,7) is counter-clockwise.
     const glm::vec2 a{1, 1}, b{7, 1}, c{1, 7};
     struct expectation { cull_mode cull; winding front; bool draw_ccw, draw_cw; };
@@ -698,7 +701,8 @@ TEST_CASE("culling by facing and winding, facing reported to setup", "[raster][c
             for (int y = 0; y < 8; ++y)
                 for (int x = 0; x < 8; ++x) written += t.counts(x, y);
             INFO("cull " << int(e.cull) << " front " << int(e.front) << " order " << order);
-            CHECK(written == (expected ? 21 : 0)); // centres with x, y >= 1.5, x + y < 8: 6+5+...+1
+            // centres (px + .5, py + .5) with px, py >= 1 and px + py + 1 < 8: 1 + 2 + 3 + 4 + 5
+            CHECK(written == (expected ? 15 : 0));
             CHECK(t.setups == (expected ? 1 : 0));
             if (expected) {
                 REQUIRE(facing.size() == 1);

@@ -115,7 +115,7 @@ TEST_CASE("Phong shading of a tessellated sphere matches the analytic Blinn-Phon
     CHECK(worst <= tolerance);
 }
 
-TEST_CASE("Gouraud misses a highlight inside a big triangle, Phong catches it, flat is constant",
+TEST_CASE("Gouraud misses a highlight inside a big triangle that Phong catches and flat is constant",
           "[renderer][shading_models]") {
     // A quad [-1,1]^2 at z = -2 (vertex normals +z), orthographic, 64 x 64 pixels. A point light
     // 1 unit in front of its centre, pure specular k_s = 1, n = 50, infinite viewer V = +z.
@@ -165,7 +165,7 @@ TEST_CASE("Gouraud misses a highlight inside a big triangle, Phong catches it, f
     CHECK(max_phong > 0.99);
 }
 
-TEST_CASE("flat shading is one colour per triangle, Gouraud varies inside it", "[renderer][shading_models]") {
+TEST_CASE("flat shading is one colour per triangle while Gouraud varies inside it", "[renderer][shading_models]") {
     // One triangle with three different vertex normals under a light at infinity (Lambert):
     // flat = the equation at the last vertex everywhere; Gouraud = exactly the vertex values at
     // the vertex pixels and a spread of values in between.
@@ -446,7 +446,7 @@ TEST_CASE("renderer: other colour types draw", "[renderer][policies]") {
     instantiate_and_draw<spectrum<float, 5>, flat_shading<flat_normal::face_normal>, emissive>();
 }
 
-TEST_CASE("renderer: every overflow, viewer, math, interpolation and depth policy draws", "[renderer][policies]") {
+TEST_CASE("renderer: every overflow and viewer and math and interpolation and depth policy draws", "[renderer][policies]") {
     every_other_policy<rgb_f, gouraud_shading>();
     every_other_policy<rgb_f, phong_shading>();
 }

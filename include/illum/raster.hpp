@@ -455,11 +455,18 @@ void raster_one(const Program& program, const raster_context& ctx, const clip_ve
     if (n < 3) return;
     const clip_polygon_vertex<V>* poly = buffer[current];
     window_vertex win[max_clip_vertices];
+    const auto clamp = [](double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); };
     for (std::size_t i = 0; i < n; ++i) {
         const clip_position& p = poly[i].position;
-        const double inv_w = 1.0 / p.w;
-        win[i] = {float(p.x * inv_w) * ctx.scale_x + ctx.offset_x, float(p.y * inv_w) * ctx.scale_y + ctx.offset_y,
-                  float(p.z * inv_w) * ctx.scale_z + ctx.offset_z, float(inv_w)};
+        // Cut vertices lie on their planes only up to rounding (w_in + t (w_out - w_in) can
+        // cancel to 0): keep w >= epsilon and the NDC inside the guard band and depth range,
+        // so the fixed-point conversion can never overflow.
+        const double inv_w = 1.0 / (p.w > min_clip_w ? p.w : min_clip_w);
+        const double x = clamp(p.x * inv_w, -ctx.guard_x, ctx.guard_x);
+        const double y = clamp(p.y * inv_w, -ctx.guard_y, ctx.guard_y);
+        const double z = clamp(p.z * inv_w, -1.0, 1.0);
+        win[i] = {float(x) * ctx.scale_x + ctx.offset_x, float(y) * ctx.scale_y + ctx.offset_y,
+                  float(z) * ctx.scale_z + ctx.offset_z, float(inv_w)};
     }
     // fan (0, i, i + 1); facing from the total area of the snapped pieces
     fixed_triangle pieces[max_clip_vertices];
