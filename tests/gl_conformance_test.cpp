@@ -35,6 +35,10 @@
 
 #include <illum/gl.hpp>
 
+// OSMesa keeps a few per-context allocations alive at exit (OSMesaMakeCurrent, its object
+// labels); under -fsanitize=address those are Mesa's, not ours. Only they are suppressed.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa.so\n"; }
+
 namespace {
 
 using namespace illum::gl;
