@@ -171,3 +171,26 @@ TEST_CASE("facet_mesh gives every triangle its own vertices and face normal", "[
     const mesh s = icosphere(1.0f, 1);
     CHECK(signed_volume(facet_mesh(s)) == Approx(signed_volume(s)).epsilon(1e-12));
 }
+
+TEST_CASE("vertex normals stay unit and finite at extreme scales", "[mesh_normals]") {
+    // the same fan scaled to denormal size and to near FLT_MAX: the double-precision
+    // evaluation neither underflows nor overflows, so the directions are the unit-scale ones
+    const mesh unit = split_fan();
+    const auto reference = vertex_normals(unit, area_weighting{});
+    for (float scale : {1e-40f, 1e-30f, 1e30f, 1e37f}) {
+        INFO("scale " << scale);
+        mesh m = unit;
+        for (auto& p : m.positions) p *= scale;
+        for (const auto& normals : {vertex_normals(m), vertex_normals(m, area_weighting{}), vertex_normals(m, angle_weighting{})})
+            for (const auto& n : normals) {
+                CHECK(std::isfinite(n.x));
+                CHECK(std::isfinite(n.y));
+                CHECK(std::isfinite(n.z));
+                CHECK(glm::length(n) == Approx(1.0f).epsilon(1e-6));
+            }
+        const auto scaled = vertex_normals(m, area_weighting{});
+        // denormal coordinates carry fewer significant bits: 1e-40 keeps about 10 of them
+        const double tolerance = scale < 1e-38f ? 2e-3 : 1e-6;
+        for (std::size_t v = 0; v < scaled.size(); ++v) check_vec(scaled[v], glm::dvec3(reference[v]), tolerance);
+    }
+}
