@@ -69,9 +69,14 @@ def cpu_model():
 def fmt(x, digits=3):
     if x is None or (isinstance(x, float) and math.isnan(x)):
         return "-"
-    if x >= 999:
-        return "exact"
     return f"{x:.{digits}g}"
+
+
+def fmt_psnr(x):
+    """PSNR in dB; the accuracy tool writes 999 for identical images."""
+    if x is not None and x >= 999:
+        return "inf (identical)"
+    return fmt(x)
 
 
 def accuracy_index(acc):
@@ -91,7 +96,9 @@ def pareto(points):
     front = []
     best = float("inf")
     for p in sorted(points, key=lambda p: (p[0], p[1])):
-        if p[1] < best:
+        # a point joins the front only if it is more accurate by more than 1% (ties in error
+        # between configurations that compute the same image are not progress)
+        if p[1] < best * 0.99:
             front.append(p)
             best = p[1]
     return front
@@ -152,16 +159,40 @@ def svg_panel(points, x0, y0, w, h, title):
                 d.append(f"H{X(p[0]):.1f}V{Y(p[1]):.1f}")
         out.append(f'<path d="{" ".join(d)}" fill="none" stroke="#d62728" stroke-width="1.5" stroke-dasharray="5,3"/>')
     on_front = {id(p) for p in front}
-    for i, p in enumerate(points):
+    placed = []  # label boxes already drawn: (x0, y0, x1, y1)
+
+    def free(box):
+        return all(box[2] < b[0] or box[0] > b[2] or box[3] < b[1] or box[1] > b[3] for b in placed)
+
+    marks = [(X(p[0]), Y(p[1])) for p in points]
+    for p, (xx, yy) in zip(points, marks):
         colour = "#1f77b4" if p[3] == "illum" else "#2ca02c"
-        xx, yy = X(p[0]), Y(p[1])
         shape = (f'<circle cx="{xx:.1f}" cy="{yy:.1f}" r="4" fill="{colour}"/>' if p[3] == "illum" else
                  f'<rect x="{xx - 4:.1f}" y="{yy - 4:.1f}" width="8" height="8" fill="{colour}"/>')
         out.append(shape)
         if id(p) in on_front:
             out.append(f'<circle cx="{xx:.1f}" cy="{yy:.1f}" r="7" fill="none" stroke="#d62728"/>')
-        dy = -7 if i % 2 == 0 else 13
-        out.append(f'<text x="{xx + 6:.1f}" y="{yy + dy:.1f}" font-size="9">{html.escape(p[2])}</text>')
+        placed.append((xx - 5, yy - 5, xx + 5, yy + 5))
+    # labels: the first free spot among candidate offsets around the mark (with a leader line
+    # when it had to move away), so clustered configurations stay readable
+    candidates = [(6, -6), (6, 12), (-6, -6), (-6, 12)] + [(dx, dy) for r in (20, 32, 44, 56, 68, 80)
+                                                              for dx, dy in ((8, -r), (8, r), (-8, -r), (-8, r))]
+    for p, (xx, yy) in zip(points, marks):
+        label = p[2]
+        tw, th = 5.2 * len(label), 10
+        for dx, dy in candidates:
+            right = dx > 0
+            lx0 = xx + dx if right else xx + dx - tw
+            box = (lx0, yy + dy - th + 2, lx0 + tw, yy + dy + 2)
+            inside = box[0] >= x0 + ml and box[2] <= x0 + ml + pw and box[1] >= y0 + mt and box[3] <= y0 + mt + ph
+            if inside and free(box):
+                break
+        placed.append(box)
+        anchor = "start" if right else "end"
+        tx = xx + dx
+        if abs(dy) > 12:
+            out.append(f'<line x1="{xx:.1f}" y1="{yy:.1f}" x2="{tx:.1f}" y2="{yy + dy - 3:.1f}" stroke="#999" stroke-width="0.6"/>')
+        out.append(f'<text x="{tx:.1f}" y="{yy + dy:.1f}" font-size="9" text-anchor="{anchor}">{html.escape(label)}</text>')
     return out
 
 
@@ -176,9 +207,9 @@ def write_svg(path, panels):
     lines.append(f'<rect x="70" y="{h + 8}" width="8" height="8" fill="#2ca02c"/>'
                  f'<text x="82" y="{h + 16}" font-size="11">llvmpipe (LP_NUM_THREADS=1)</text>')
     lines.append(f'<circle cx="284" cy="{h + 12}" r="4" fill="#1f77b4"/>'
-                 f'<text x="292" y="{h + 16}" font-size="11">illum</text>')
-    lines.append(f'<line x1="340" y1="{h + 12}" x2="370" y2="{h + 12}" stroke="#d62728" stroke-dasharray="5,3"/>'
-                 f'<text x="375" y="{h + 16}" font-size="11">Pareto front (circled: on it)</text>')
+                 f'<text x="292" y="{h + 16}" font-size="11">illum (one thread)</text>')
+    lines.append(f'<line x1="410" y1="{h + 12}" x2="440" y2="{h + 12}" stroke="#d62728" stroke-dasharray="5,3"/>'
+                 f'<text x="445" y="{h + 16}" font-size="11">Pareto front (circled: on it)</text>')
     lines.append("</svg>")
     with open(path, "w") as f:
         f.write("\n".join(lines) + "\n")
@@ -195,6 +226,7 @@ def main():
     ap.add_argument("--illum", help="trade_bench JSON")
     ap.add_argument("--compiler", default="unknown")
     ap.add_argument("--command", default="scripts/tradeoff.sh")
+    ap.add_argument("--load", default=None, help="load average during the run, for the record")
     ap.add_argument("--out-md", required=True)
     ap.add_argument("--out-svg", required=True)
     a = ap.parse_args()
@@ -219,6 +251,9 @@ def main():
               f", {ctx.get('mhz_per_cpu', '?')} MHz reported), shared with other jobs: timings are medians "
               "of 3 repetitions and can still carry +-10% noise")
     md.append(f"- Compiler: {a.compiler}")
+    if a.load:
+        md.append(f"- Machine load: {a.load} (with {ctx.get('num_cpus', os.cpu_count())} CPUs, a load above that "
+                  "means the benchmarks shared the cores with other work and the times are inflated)")
     md.append(f"- Peer: {ctx.get('gl_renderer', 'llvmpipe')} through OSMesa; `MESA_SHADER_CACHE_DISABLE=true`; "
               f"malloc: {ctx.get('malloc', '?')} (see below)")
     if acc:
@@ -288,7 +323,7 @@ def main():
         md.append(f"| {res} | {tess} | {lights} | {label} | {config} | {fmt(t1)} | {t2_cell} | "
                   f"{fmt(pix / 1e6 if pix else None)} | "
                   f"{fmt(r['max_abs_8bit']) if r else '-'} | {fmt(r['rmse_8bit']) if r else '-'} | "
-                  f"{fmt(r['psnr_8bit']) if r else '-'} | {fmt(r['differing']) if r else '-'} | "
+                  f"{fmt_psnr(r['psnr_8bit']) if r else '-'} | {fmt(r['differing']) if r else '-'} | "
                   f"{fmt(r['rmse_hdr']) if r else '-'} | {fmt(ratio1)} | {fmt(ratio2)} |")
     md.append("")
 
@@ -324,7 +359,7 @@ def main():
                 continue
             md.append(f"| {r['system']} | {r['config']} | {r['interpolator']} | {r['precision']} | {r['math']} | "
                       f"{r['tessellation']} | {r['lights']} | {fmt(r['max_abs_8bit'])} | {fmt(r['rmse_8bit'])} | "
-                      f"{fmt(r['psnr_8bit'])} | {fmt(r['differing'])} | {fmt(r['max_abs_hdr'])} | "
+                      f"{fmt_psnr(r['psnr_8bit'])} | {fmt(r['differing'])} | {fmt(r['max_abs_hdr'])} | "
                       f"{fmt(r['rmse_hdr'])} | {r['reference_only']} / {r['test_only']} |")
         md.append("")
         md.append("## Extremes (uv20k, one directional light unless noted)\n")
@@ -342,7 +377,7 @@ def main():
             if r["variant"] == "base":
                 continue
             md.append(f"| {r['variant']} | {r['region']} | {r['system']} | {r['config']} | {fmt(r['max_abs_8bit'])} | "
-                      f"{fmt(r['rmse_8bit'])} | {fmt(r['psnr_8bit'])} | {fmt(r['differing'])} | "
+                      f"{fmt(r['rmse_8bit'])} | {fmt_psnr(r['psnr_8bit'])} | {fmt(r['differing'])} | "
                       f"{fmt(r['rmse_hdr'])} | {r['reference_only']} / {r['test_only']} |")
         md.append("")
 

@@ -30,6 +30,7 @@ accuracy_args=(--width "${ACCURACY_WIDTH:-960}" --height "${ACCURACY_HEIGHT:-540
 filter=.
 if [[ "${QUICK:-0}" == 1 ]]; then accuracy_args+=(--quick); filter='1920x1080'; fi
 
+load_start=$(cut -d' ' -f1-3 /proc/loadavg)
 echo "== accuracy" >&2
 "$build/bench/accuracy_report" "${accuracy_args[@]}" > "$out/accuracy.json"
 
@@ -52,10 +53,11 @@ if [[ -x "$build/bench/trade_bench" ]]; then
   illum_json="$out/illum.json"
 fi
 
+load_end=$(cut -d' ' -f1-3 /proc/loadavg)
 compiler=$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$build/CMakeCache.txt")
 compiler_version="$("$compiler" --version | head -n 1) (-O3 -DNDEBUG, CMake Release)"
 python3 scripts/tradeoff.py --accuracy "$out/accuracy.json" --peer1 "$out/peer_t1.json" --peer2 "$out/peer_t2.json" \
   --peer-default-malloc "$out/peer_default_malloc.json" ${illum_json:+--illum "$illum_json"} \
-  --compiler "$compiler_version" --command "scripts/tradeoff.sh" \
+  --compiler "$compiler_version" --load "1/5/15-minute load average at start: $load_start, at end: $load_end" --command "scripts/tradeoff.sh" \
   --out-md docs/tradeoff.md --out-svg docs/tradeoff.svg
 echo "wrote docs/tradeoff.md and docs/tradeoff.svg" >&2
