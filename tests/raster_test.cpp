@@ -731,3 +731,61 @@ TEST_CASE("viewport offset and scissor by the target", "[raster][viewport]") {
             CHECK(t.counts(x, y) == (inside ? 1 : 0));
         }
 }
+
+TEST_CASE("watertight: front faces of a closed sphere under glm::perspective tile its disc", "[raster][watertight]") {
+    // A UV sphere (radius 1, centre (0, 0, -3), 24 x 48 quads) with back faces culled: every
+    // pixel is written at most once, and every pixel whose centre lies 2 px inside the true
+    // silhouette circle (tan(alpha) / tan(fov / 2) in NDC, sin(alpha) = 1/3) exactly once.
+    // The varying (x_w w, y_w w, w) is affine in clip space, so perspective-correct
+    // interpolation divided by its last component is the pixel centre (see homogeneous_counter).
+    const int size = 96, stacks = 24, slices = 48;
+    const glm::mat4 projection = glm::perspective(glm::radians(40.0f), 1.0f, 0.5f, 10.0f);
+    struct homogeneous_counter {
+        using varying = glm::vec3;
+        using triangle_state = int;
+        using colour_type = gray_f;
+        image<int>* counts;
+        int setup(const primitive<varying>&) const { return 0; }
+        gray_f fragment(int, const varying& v) const {
+            const int x = int(std::floor(v.x / v.z)), y = int(std::floor(v.y / v.z));
+            if (x >= 0 && y >= 0 && x < counts->width() && y < counts->height())
+                ++(*counts)(x, counts->height() - 1 - y);
+            return gray_f{{1}};
+        }
+    };
+    std::vector<clip_vertex<glm::vec3>> vertices;
+    for (int i = 0; i <= stacks; ++i)
+        for (int j = 0; j <= slices; ++j) {
+            const double theta = std::acos(-1.0) * i / stacks, phi = 2 * std::acos(-1.0) * j / slices;
+            const glm::vec4 eye(float(std::sin(theta) * std::cos(phi)), float(std::cos(theta)),
+                                float(-std::sin(theta) * std::sin(phi)) - 3.0f, 1.0f);
+            const glm::vec4 clip = projection * eye;
+            const float half = float(size) / 2;
+            vertices.push_back({clip, {(clip.x + clip.w) * half, (clip.y + clip.w) * half, clip.w}});
+        }
+    std::vector<std::uint32_t> indices;
+    const auto at = [&](int i, int j) { return std::uint32_t(i * (slices + 1) + j); };
+    for (int i = 0; i < stacks; ++i)
+        for (int j = 0; j < slices; ++j)
+            indices.insert(indices.end(), {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    image<int> counts(size, size, 0);
+    image<gray_f> colour(size, size, gray_f{{0}});
+    raster_options o = full_view(size, size);
+    o.cull = cull_mode::back;
+    draw_triangles(homogeneous_counter{&counts}, o, std::span<const clip_vertex<glm::vec3>>(vertices),
+                   std::span<const std::uint32_t>(indices), 2, render_target<gray_f>{colour.view(), {}});
+    const double radius_px = std::tan(std::asin(1.0 / 3.0)) / std::tan(glm::radians(20.0)) * size / 2;
+    int doubled = 0, holes = 0, inside = 0;
+    for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x) {
+            doubled += counts(x, y) > 1;
+            const double dx = x + 0.5 - size / 2.0, dy = y + 0.5 - size / 2.0;
+            if (std::sqrt(dx * dx + dy * dy) < radius_px - 2) {
+                ++inside;
+                holes += counts(x, y) != 1;
+            }
+        }
+    CHECK(doubled == 0);
+    CHECK(holes == 0);
+    CHECK(inside > 2000);
+}
