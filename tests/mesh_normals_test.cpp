@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -139,6 +140,13 @@ TEST_CASE("split_creases keeps a cube sharp and a sphere smooth", "[mesh_normals
     const mesh split = split_creases(sphere, 30.0 * pi / 180.0);
     CHECK(split.positions.size() == sphere.positions.size());
     CHECK(split.indices == sphere.indices);
+    // groups are edge-connected: at a pole, opposite cap triangles differ by about
+    // 2 x (90 - 82.5) = 15 degrees > 10, yet neighbours differ by about 2 degrees, so the pole
+    // stays one vertex at a 10-degree crease (while the 15-degree latitude edges split)
+    const mesh ten = split_creases(sphere, 10.0 * pi / 180.0);
+    CHECK(ten.positions.size() > sphere.positions.size());
+    CHECK(std::count(ten.positions.begin(), ten.positions.end(), sphere.positions[0]) == 1);
+    CHECK(std::count(ten.positions.begin(), ten.positions.end(), sphere.positions.back()) == 1);
     // ... but below the smallest dihedral angle (about 15 deg x sin 7.5 deg ~ 1.96 deg, between
     // neighbouring cap triangles) every planar facet stands alone: the 2 x 24 cap triangles
     // with 3 corners each and the 24 x 10 planar quads (two coplanar triangles) with 4 each

@@ -150,21 +150,6 @@ inline vertex_corners build_vertex_corners(const mesh& m) {
     return vc;
 }
 
-/// Union-find with path halving over corner ids.
-struct disjoint_sets {
-    std::vector<std::size_t> parent;
-    explicit disjoint_sets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), std::size_t(0)); }
-    std::size_t find(std::size_t x) noexcept {
-        while (parent[x] != x) x = parent[x] = parent[parent[x]];
-        return x;
-    }
-    void unite(std::size_t a, std::size_t b) noexcept {
-        a = find(a);
-        b = find(b);
-        if (a != b) parent[a < b ? b : a] = a < b ? a : b;
-    }
-};
-
 } // namespace detail
 
 /// Unit geometric normal of every triangle (face_normal of its three positions); the zero
@@ -238,70 +223,57 @@ mesh split_creases(const mesh& m, double crease_angle, W = {}) {
                     "crease_angle must be in [0, pi] radians");
     const double min_cos = std::cos(crease_angle);
     const auto faces = detail::compute_face_geometry(m);
-    const std::size_t corner_count = m.indices.size();
-    detail::disjoint_sets groups(corner_count);
-
-    // every use of an undirected edge: (key, corner of its first vertex in the triangle)
-    std::vector<std::pair<std::uint64_t, std::size_t>> uses;
-    uses.reserve(corner_count);
-    for (std::size_t corner = 0; corner < corner_count; ++corner) {
-        const std::size_t t = corner / 3, k = corner % 3;
-        uses.emplace_back(detail::edge_key(m.indices[corner], m.indices[3 * t + (k + 1) % 3]), corner);
-    }
-    std::sort(uses.begin(), uses.end());
-    const auto corner_of_vertex = [&](std::size_t triangle, std::uint32_t vertex) {
-        for (std::size_t k = 0; k < 3; ++k)
-            if (m.indices[3 * triangle + k] == vertex) return 3 * triangle + k;
-        return std::size_t(0); // unreachable: the triangle uses the edge's vertices
-    };
-    for (std::size_t i = 0; i < uses.size();) {
-        std::size_t j = i;
-        while (j < uses.size() && uses[j].first == uses[i].first) ++j;
-        const std::uint32_t a = std::uint32_t(uses[i].first >> 32), b = std::uint32_t(uses[i].first & 0xffffffffu);
-        for (std::size_t p = i; p < j; ++p)
-            for (std::size_t q = p + 1; q < j; ++q) {
-                const std::size_t f = uses[p].second / 3, g = uses[q].second / 3;
-                if (f == g || faces[f].degenerate || faces[g].degenerate) continue;
-                if (glm::dot(faces[f].normal, faces[g].normal) < min_cos) continue;
-                groups.unite(corner_of_vertex(f, a), corner_of_vertex(g, a));
-                groups.unite(corner_of_vertex(f, b), corner_of_vertex(g, b));
-            }
-        i = j;
-    }
-
     const auto corners = detail::build_vertex_corners(m);
     mesh result;
     result.positions.reserve(m.positions.size());
     result.normals.reserve(m.positions.size());
-    result.indices.resize(corner_count);
-    std::vector<std::size_t> roots, members;
+    result.indices.resize(m.indices.size());
+    // per vertex: union-find over its k incident corners (k is small: O(k^2) pair tests)
+    std::vector<std::size_t> local, parent, members;
+    const auto find = [&](std::size_t x) {
+        while (parent[x] != x) x = parent[x] = parent[parent[x]];
+        return x;
+    };
     for (std::size_t v = 0; v < m.positions.size(); ++v) {
-        // distinct roots among v's non-degenerate corners, in order of first corner
-        roots.clear();
-        for (std::size_t corner : corners.of(v)) {
-            if (faces[corner / 3].degenerate) continue;
-            const std::size_t root = groups.find(corner);
-            if (std::find(roots.begin(), roots.end(), root) == roots.end()) roots.push_back(root);
+        local.assign(corners.of(v).begin(), corners.of(v).end());
+        const std::size_t k = local.size();
+        parent.resize(k);
+        for (std::size_t i = 0; i < k; ++i) parent[i] = i;
+        for (std::size_t i = 0; i < k; ++i) {
+            const std::size_t f = local[i] / 3, fi = local[i] % 3;
+            if (faces[f].degenerate) continue;
+            const std::uint32_t f_next = m.indices[3 * f + (fi + 1) % 3], f_prev = m.indices[3 * f + (fi + 2) % 3];
+            for (std::size_t j = i + 1; j < k; ++j) {
+                const std::size_t g = local[j] / 3, gj = local[j] % 3;
+                if (faces[g].degenerate || g == f) continue;
+                const std::uint32_t g_next = m.indices[3 * g + (gj + 1) % 3], g_prev = m.indices[3 * g + (gj + 2) % 3];
+                // an edge (v, w) in common: w among both triangles' other two vertices
+                const bool share = f_next == g_next || f_next == g_prev || f_prev == g_next || f_prev == g_prev;
+                if (!share || glm::dot(faces[f].normal, faces[g].normal) < min_cos) continue;
+                const std::size_t a = find(i), b = find(j);
+                if (a != b) parent[a < b ? b : a] = a < b ? a : b;
+            }
         }
-        if (roots.empty()) {
-            const auto index = std::uint32_t(result.positions.size());
-            result.positions.push_back(m.positions[v]);
-            std::vector<std::size_t> all(corners.of(v).begin(), corners.of(v).end());
-            result.normals.push_back(detail::blend_normals<W>(m, faces, all));
-            for (std::size_t corner : all) result.indices[corner] = index;
-            continue;
-        }
+        // groups in order of their first corner; roots are the smallest member, so a root
+        // is met before any other member
         const auto first_index = std::uint32_t(result.positions.size());
-        for (std::size_t root : roots) {
+        bool any = false;
+        for (std::size_t i = 0; i < k; ++i) {
+            if (faces[local[i] / 3].degenerate || find(i) != i) continue;
+            any = true;
             members.clear();
-            for (std::size_t corner : corners.of(v))
-                if (!faces[corner / 3].degenerate && groups.find(corner) == root) members.push_back(corner);
+            for (std::size_t j = i; j < k; ++j)
+                if (!faces[local[j] / 3].degenerate && find(j) == i) members.push_back(local[j]);
             const auto index = std::uint32_t(result.positions.size());
             result.positions.push_back(m.positions[v]);
             result.normals.push_back(detail::blend_normals<W>(m, faces, members));
             for (std::size_t corner : members) result.indices[corner] = index;
         }
-        for (std::size_t corner : corners.of(v))
+        if (!any) { // no usable face: one vertex, fallback normal
+            result.positions.push_back(m.positions[v]);
+            result.normals.push_back(detail::blend_normals<W>(m, faces, local));
+        }
+        for (std::size_t corner : local)
             if (faces[corner / 3].degenerate) result.indices[corner] = first_index;
     }
     return result;
