@@ -72,11 +72,18 @@ TEST_CASE("save_obj then load_obj gives back the same mesh exactly", "[obj]") {
         const std::string path = output + "/obj_round_trip.obj";
         save_obj(original, path);
         const mesh back = load_obj(path);
-        // 9 significant digits identify a float; tinyobjloader parses to double then rounds
+        // to_chars writes the shortest decimal that identifies the float
         CHECK(back.positions == original.positions);
         CHECK(back.normals == original.normals);
         CHECK(back.indices == original.indices);
     }
+    // awkward floats: denormal, near FLT_MAX, negative zero, long mantissas
+    mesh odd;
+    odd.positions = {{1e-40f, -3.4e38f, -0.0f}, {0.1f, 1.0f / 3.0f, 16777215.0f}, {1e30f, -2.5e-8f, 7.0f}};
+    odd.indices = {0, 1, 2};
+    const mesh odd_back = parse_obj(to_obj(odd));
+    CHECK(odd_back.positions == odd.positions);
+    CHECK(std::signbit(odd_back.positions[0].z));
     // without normals: the loader computes them, positions and indices still exact
     mesh bare = icosphere(1.0f, 1);
     bare.normals.clear();

@@ -3,15 +3,13 @@
 // Not part of illum.hpp: include it explicitly and link tinyobjloader::tinyobjloader.
 #pragma once
 
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
-#include <ios>
 #include <limits>
-#include <locale>
 #include <map>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -152,28 +150,53 @@ mesh parse_obj(const std::string& text, W = {}) {
     return detail::obj_to_mesh<W>(reader, "<string>");
 }
 
-/// OBJ text of a mesh: `v x y z` per position with 9 significant digits (enough to read every
-/// float back exactly), `vn` per normal when present, and `f a//a b//b c//c` (1-based) or
-/// `f a b c` per triangle. Locale independent. Rules (invalid_parameter): the mesh valid.
+/// OBJ text of a mesh: `v x y z` per position in the shortest decimal form that reads back as
+/// the same float (std::to_chars), `vn` per normal when present, and `f a//a b//b c//c`
+/// (1-based) or `f a b c` per triangle. Locale independent. Rules (invalid_parameter): the
+/// mesh valid.
 inline std::string to_obj(const mesh& m) {
     m.validate();
-    std::ostringstream out;
-    out.imbue(std::locale::classic());
-    out.precision(9);
-    out << "# illum mesh: " << m.positions.size() << " vertices, " << m.triangle_count() << " triangles\n";
-    for (const glm::vec3& p : m.positions) out << "v " << p.x << ' ' << p.y << ' ' << p.z << '\n';
-    for (const glm::vec3& n : m.normals) out << "vn " << n.x << ' ' << n.y << ' ' << n.z << '\n';
+    std::string out;
+    out.reserve(40 * (m.positions.size() + m.normals.size()) + 40 * m.triangle_count() + 64);
+    char buffer[32];
+    const auto put_float = [&](float value) {
+        const auto r = std::to_chars(buffer, buffer + sizeof buffer, value);
+        out.append(buffer, r.ptr);
+    };
+    const auto put_index = [&](std::uint64_t value) {
+        const auto r = std::to_chars(buffer, buffer + sizeof buffer, value);
+        out.append(buffer, r.ptr);
+    };
+    const auto put_vector = [&](const char* tag, const glm::vec3& v) {
+        out += tag;
+        for (int k = 0; k < 3; ++k) {
+            out += ' ';
+            put_float(v[k]);
+        }
+        out += '\n';
+    };
+    out += "# illum mesh: ";
+    put_index(m.positions.size());
+    out += " vertices, ";
+    put_index(m.triangle_count());
+    out += " triangles\n";
+    for (const glm::vec3& p : m.positions) put_vector("v", p);
+    for (const glm::vec3& n : m.normals) put_vector("vn", n);
     const bool normals = !m.normals.empty();
     for (std::size_t t = 0; t < m.triangle_count(); ++t) {
-        out << 'f';
+        out += 'f';
         for (int k = 0; k < 3; ++k) {
             const std::uint64_t i = std::uint64_t(m.indices[3 * t + k]) + 1;
-            out << ' ' << i;
-            if (normals) out << "//" << i;
+            out += ' ';
+            put_index(i);
+            if (normals) {
+                out += "//";
+                put_index(i);
+            }
         }
-        out << '\n';
+        out += '\n';
     }
-    return out.str();
+    return out;
 }
 
 /// Writes to_obj(m) to `path`. Errors: obj_error when the file cannot be written.
