@@ -282,6 +282,50 @@ def main():
               "image are counted separately, not in the error.")
     md.append("")
 
+    # ---------------- summary: illum (float, exact math) against the peer mode doing the same work
+    scenes = sorted({tuple(n.split("/")[1:4]) for n in illum if parse_name(n)})
+    if scenes and (peer1 or peer2):
+        md.append("## Summary: illum / llvmpipe time ratio per scene\n")
+        md.append("illum's float exact-math renderer (one thread) divided by llvmpipe doing the same work "
+                  "(flat: GL_FLAT, gouraud: GL_SMOOTH, phong: the GLSL per-pixel program), at 1 / 2 llvmpipe "
+                  "threads. Below 1: illum is faster.\n")
+        md.append("| resolution | mesh | lights | flat | gouraud | phong |")
+        md.append("|---|---|---|---|---|---|")
+        for res, tess, lights in scenes:
+            cells = []
+            for interp in ("flat", "gouraud", "phong"):
+                mine = illum.get(f"illum/{res}/{tess}/{lights}/{interp}_float_exact")
+                pn = f"peer/{res}/{tess}/{lights}/{PEER_OF[interp]}"
+                if not mine or (pn not in peer1 and pn not in peer2):
+                    cells.append("-")
+                    continue
+                r1 = fmt(mine[0] / peer1[pn][0]) if pn in peer1 else "-"
+                r2 = fmt(mine[0] / peer2[pn][0]) if pn in peer2 else "-"
+                cells.append(f"{r1} / {r2}")
+            md.append(f"| {res} | {tess} | {lights} | " + " | ".join(cells) + " |")
+        md.append("")
+        # math policies: speed-up and accuracy cost against exact math, same interpolator and scene
+        md.append("Math policies against exact math (float, same interpolator; 1920x1080; time ratio < 1 is a "
+                  "speed-up; RMSE in 8-bit levels from the accuracy report):\n")
+        md.append("| mesh | lights | configuration | time / exact | RMSE | RMSE of exact |")
+        md.append("|---|---|---|---|---|---|")
+        for name in sorted(illum):
+            p = parse_name(name)
+            if not p or p[1] != "1920x1080":
+                continue
+            _, res, tess, lights, config = p
+            parts = config.split("_")
+            if len(parts) < 3 or parts[1] != "float" or parts[2] in ("exact", "gl"):
+                continue
+            exact = illum.get(f"illum/{res}/{tess}/{lights}/{parts[0]}_float_exact")
+            if not exact:
+                continue
+            r = acc_of(config, tess, lights)
+            re_ = acc_of(f"{parts[0]}_float_exact", tess, lights)
+            md.append(f"| {tess} | {lights} | {config} | {fmt(illum[name][0] / exact[0])} | "
+                      f"{fmt(r['rmse_8bit']) if r else '-'} | {fmt(re_['rmse_8bit']) if re_ else '-'} |")
+        md.append("")
+
     # ---------------- main table
     rows = []
     names = sorted(set(peer1) | set(peer2) | set(illum))
@@ -370,13 +414,15 @@ def main():
         md.append("- `offset=1e6`: the scene and the eye moved 1e6 units along x; vertices are given in world "
                   "coordinates (float) and the modelview removes the offset, as an application with world-space "
                   "vertex data would do.\n")
-        md.append("| variant | region | renderer | configuration | max err | RMSE | PSNR dB | differing px | "
+        md.append("| variant | region | mesh | renderer | configuration | max err | RMSE | PSNR dB | differing px | "
                   "RMSE HDR | silhouette px (ref only / test only) |")
-        md.append("|---|---|---|---|---|---|---|---|---|---|")
+        md.append("|---|---|---|---|---|---|---|---|---|---|---|")
         for r in acc["records"]:
             if r["variant"] == "base":
                 continue
-            md.append(f"| {r['variant']} | {r['region']} | {r['system']} | {r['config']} | {fmt(r['max_abs_8bit'])} | "
+            region = r["region"].replace("|", "\\|")
+            md.append(f"| {r['variant']} | {region} | {r['tessellation']} | {r['system']} | {r['config']} | "
+                      f"{fmt(r['max_abs_8bit'])} | "
                       f"{fmt(r['rmse_8bit'])} | {fmt_psnr(r['psnr_8bit'])} | {fmt(r['differing'])} | "
                       f"{fmt(r['rmse_hdr'])} | {r['reference_only']} / {r['test_only']} |")
         md.append("")
