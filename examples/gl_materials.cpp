@@ -8,6 +8,7 @@
 #include <GL/osmesa.h>
 #include <GL/gl.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -122,8 +123,11 @@ int main(int argc, char** argv) {
     const std::filesystem::path dir = argv[1];
     std::filesystem::create_directories(dir);
 
+    using clock = std::chrono::steady_clock;
+    const auto t0 = clock::now();
     context<> ours(width, height);
     materials_scene(ours);
+    const auto t1 = clock::now();
     std::vector<std::uint8_t> illum_rows(std::size_t(width) * height * 4);
     ours.read_pixels(0, 0, width, height, RGBA, UNSIGNED_BYTE, illum_rows.data());
 
@@ -134,8 +138,10 @@ int main(int argc, char** argv) {
         return 1;
     }
     mesa_gl gl;
+    const auto t2 = clock::now();
     materials_scene(gl);
     glFinish();
+    const auto t3 = clock::now();
     gl.read_pixels(0, 0, width, height, RGBA, UNSIGNED_BYTE, mesa_rows.data());
     OSMesaDestroyContext(mesa);
 
@@ -150,7 +156,9 @@ int main(int argc, char** argv) {
         worst = std::max(worst, d);
         above_one += d > 1;
     }
-    std::printf("gl_materials: %d x %d, max channel difference to Mesa %d, pixels differing by more than 1: %ld\n",
-                width, height, worst, above_one);
+    const auto ms = [](auto d) { return std::chrono::duration<double, std::milli>(d).count(); };
+    std::printf("gl_materials: %d x %d, max channel difference to Mesa %d, pixels differing by more than 1: %ld\n"
+                "  frame time: illum::gl %.2f ms, Mesa llvmpipe %.2f ms (one frame each, including setup)\n",
+                width, height, worst, above_one, ms(t1 - t0), ms(t3 - t2));
     return 0;
 }

@@ -575,6 +575,36 @@ void flat_quads_first(G& gl) {
     grid_quads(gl, 1.2f, 10, true, G::is_mesa);
 }
 
+/// The square as QUAD_STRIPs, one per row of cells.
+template <class G>
+void grid_quad_strips(G& gl, float s, int n) {
+    for (int j = 0; j < n; ++j) {
+        gl.begin(QUAD_STRIP);
+        for (int i = 0; i <= n; ++i)
+            for (int k : {j, j + 1}) {
+                const float x = -s + 2 * s * float(i) / float(n), y = -s + 2 * s * float(k) / float(n);
+                grid_colour(gl, x, y);
+                gl.vertex3f(x, y, 0);
+            }
+        gl.end();
+    }
+}
+
+template <class G>
+void smooth_quad_strip(G& gl) {
+    perspective_camera(gl);
+    gl.translatef(0, 0, -3);
+    grid_quad_strips(gl, 1.1f, 5);
+}
+
+template <class G>
+void flat_quad_strip(G& gl) {
+    perspective_camera(gl);
+    gl.shade_model(FLAT);
+    gl.translatef(0, 0, -3);
+    grid_quad_strips(gl, 1.1f, 7);
+}
+
 template <class G>
 void smooth_polygon(G& gl) {
     perspective_camera(gl);
@@ -750,6 +780,7 @@ const std::vector<scene>& scenes() {
         ILLUM_SCENE(smooth_fan, false),        ILLUM_SCENE(smooth_quads, false),
         ILLUM_SCENE(smooth_quads_inside, false), ILLUM_SCENE(directional_spot, false),
         ILLUM_SCENE(flat_quads_last, false),   ILLUM_SCENE(flat_quads_first, false),
+        ILLUM_SCENE(smooth_quad_strip, false), ILLUM_SCENE(flat_quad_strip, false),
         ILLUM_SCENE(smooth_polygon, false),    ILLUM_SCENE(flat_polygon, false),
         ILLUM_SCENE(orthographic, false),      ILLUM_SCENE(near_plane_crossing, true),
         ILLUM_SCENE(near_plane_colours, true), ILLUM_SCENE(vertex_arrays, false),

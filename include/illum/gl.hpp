@@ -57,7 +57,6 @@ inline constexpr enum_type POLYGON = 0x0009;
 // ---- capabilities (glEnable)
 inline constexpr enum_type CULL_FACE = 0x0B44;
 inline constexpr enum_type LIGHTING = 0x0B50;
-inline constexpr enum_type COLOR_MATERIAL = 0x0B57;
 inline constexpr enum_type DEPTH_TEST = 0x0B71;
 inline constexpr enum_type NORMALIZE = 0x0BA1;
 inline constexpr enum_type RESCALE_NORMAL = 0x803A;
@@ -280,7 +279,12 @@ namespace illum::gl {
 ///   not supported), as are the other state calls GL forbids there;
 /// - a zero spot direction with a cutoff below 180 makes the light contribute nothing;
 /// - lines and points are not rasterized (begin(LINES) etc. draw nothing, no error);
-/// - for lighting the eye-space vertex is taken as (x, y, z) of M v (w assumed 1, as Mesa).
+/// - for lighting the eye-space vertex is taken as (x, y, z) of M v (w assumed 1, as Mesa);
+/// - vertex arrays are read as given: every index must lie inside the caller's arrays.
+/// Implementation-dependent choices: QUADS follow the provoking-vertex convention (4i-3 under
+/// FIRST_VERTEX_CONVENTION; QUADS_FOLLOW_PROVOKING_VERTEX_CONVENTION reads 1, Mesa says 0);
+/// quad split diagonals as llvmpipe (see assemble()); matrix stacks 32 deep.
+/// Verified pixel by pixel against Mesa llvmpipe in tests/gl_conformance_test.cpp.
 /// `MaxLights` is the number of lights (GL requires >= 8).
 template <std::size_t MaxLights = 8>
 class context {
@@ -1023,11 +1027,12 @@ private:
             const glm::vec4 p = verts[i].position;
             eye[i] = glm::vec3(mv * p);
             v[i].position = mvp * p;
-            glm::vec3 nrm = normal_matrix * verts[i].normal;
-            if (normalize_) nrm = safe_normalize(nrm, exact_math{});
-            else nrm *= rescale;
-            normals[i] = nrm;
+            normals[i] = normal_matrix * verts[i].normal;
         }
+        if (normalize_)
+            for (glm::vec3& nrm : normals) nrm = safe_normalize(nrm, exact_math{});
+        else if (rescale != 1.f)
+            for (glm::vec3& nrm : normals) nrm *= rescale;
         std::vector<detail::gl_varying> colours(n);
         if (lighting_) {
             if (local_viewer_) light_vertices<local_viewer>(eye, normals, colours);
