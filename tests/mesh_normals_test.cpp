@@ -11,6 +11,10 @@
 
 using namespace illum;
 
+// the weighting policies model the concept; unrelated types do not
+static_assert(NormalWeighting<uniform_weighting> && NormalWeighting<area_weighting> && NormalWeighting<angle_weighting>);
+static_assert(!NormalWeighting<int> && !NormalWeighting<mesh>);
+
 namespace {
 constexpr double pi = 3.14159265358979323846;
 

@@ -12,6 +12,10 @@
 
 using namespace illum;
 
+static_assert(SubdivisionProjection<no_projection> && SubdivisionProjection<sphere_projection>);
+static_assert(!SubdivisionProjection<uniform_weighting> && !SubdivisionProjection<int>);
+static_assert(!no_projection::sets_normals && sphere_projection::sets_normals);
+
 namespace {
 // regular tetrahedron on alternate cube corners, faces wound outward
 mesh tetrahedron() {
