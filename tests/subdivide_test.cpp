@@ -312,3 +312,30 @@ TEST_CASE("subdivide_silhouette smooths the outline like uniform subdivision, at
         previous = now;
     }
 }
+
+TEST_CASE("subdividing before averaging cures unrepresentative vertex normals", "[subdivide]") {
+    // the seed's corrugated surface: strips alternately rising and falling at 45 degrees.
+    // Angle weighting gives each planar strip 90 degrees at a ridge or valley vertex, so every
+    // interior vertex normal is exactly +Y: shading would see a flat sheet.
+    mesh zigzag = plane_grid(4, 1, 4, 1);
+    for (std::size_t v = 0; v < zigzag.positions.size(); ++v) zigzag.positions[v].y = float((v % 5) % 2);
+    zigzag.normals.clear();
+    const auto before = vertex_normals(zigzag, angle_weighting{});
+    for (std::size_t v = 0; v < zigzag.positions.size(); ++v)
+        if (v % 5 != 0 && v % 5 != 4) check_vec(before[v], {0, 1, 0}, 1e-7);
+    // after one midpoint subdivision the new vertices inside each strip see only that strip:
+    // rising strips (y = x + 2 for x in [-2, -1]) have normal (-1, 1, 0)/sqrt2, falling ones (1, 1, 0)/sqrt2
+    const mesh fine = midpoint_subdivide(zigzag);
+    const auto after = vertex_normals(fine, angle_weighting{});
+    const double h = 1 / std::sqrt(2.0);
+    std::size_t inside = 0;
+    for (std::size_t v = zigzag.positions.size(); v < fine.positions.size(); ++v) {
+        const double x = fine.positions[v].x;
+        const double strip = std::floor(x + 2);
+        if (x + 2 == strip) continue; // on a ridge or valley line: still the average
+        ++inside;
+        const bool rising = int(strip) % 2 == 0;
+        check_vec(after[v], {rising ? -h : h, h, 0}, 1e-6);
+    }
+    CHECK(inside == 4 * 3); // per strip: two long edges' midpoints and the diagonal's
+}
