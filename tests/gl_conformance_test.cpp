@@ -654,6 +654,17 @@ void near_plane_crossing(G& gl) {
 }
 
 template <class G>
+void near_plane_flat(G& gl) {
+    perspective_camera(gl);
+    gl.shade_model(FLAT);
+    gl.provoking_vertex(FIRST_VERTEX_CONVENTION); // clipped pieces keep the original provoking vertex
+    gl.translatef(0, -0.5f, -1.5f);
+    gl.rotatef(-80, 1, 0, 0);
+    gl.scalef(1.5f, 2.5f, 1);
+    grid_strips(gl, 1.f, 6, true);
+}
+
+template <class G>
 void near_plane_colours(G& gl) {
     perspective_camera(gl);
     gl.translatef(0, -0.5f, -1.5f);
@@ -783,7 +794,8 @@ const std::vector<scene>& scenes() {
         ILLUM_SCENE(smooth_quad_strip, false), ILLUM_SCENE(flat_quad_strip, false),
         ILLUM_SCENE(smooth_polygon, false),    ILLUM_SCENE(flat_polygon, false),
         ILLUM_SCENE(orthographic, false),      ILLUM_SCENE(near_plane_crossing, true),
-        ILLUM_SCENE(near_plane_colours, true), ILLUM_SCENE(vertex_arrays, false),
+        ILLUM_SCENE(near_plane_colours, true),
+        ILLUM_SCENE(near_plane_flat, true), ILLUM_SCENE(vertex_arrays, false),
         ILLUM_SCENE(rescale_normal, false),    ILLUM_SCENE(culling, false),
         ILLUM_SCENE(depth_and_matrices, false),
     };
