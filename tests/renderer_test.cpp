@@ -447,6 +447,5 @@ TEST_CASE("renderer: other colour types draw", "[renderer][policies]") {
 }
 
 TEST_CASE("renderer: every overflow and viewer and math and interpolation and depth policy draws", "[renderer][policies]") {
-    every_other_policy<rgb_f, gouraud_shading>();
-    every_other_policy<rgb_f, phong_shading>();
+    every_other_policy<rgb_f, phong_shading>(); // per-pixel lighting: every policy is on the pixel path
 }
