@@ -80,8 +80,11 @@ public:
         : lights_(std::move(lights_in_eye_space)), model_(model), viewer_(viewer), math_(math), overflow_(overflow),
           interpolator_(interpolator) {}
 
+    /// Viewport, depth range, culling, front face, fill rule and subpixel precision used by
+    /// draw() (validated there). Default: an empty viewport; set `options().view` first.
     raster_options& options() noexcept { return options_; }
     const raster_options& options() const noexcept { return options_; }
+    /// The eye-space lights; changes apply to the next draw() (which binds them to the material).
     const Lights& lights() const noexcept { return lights_; }
     Lights& lights() noexcept { return lights_; }
 
