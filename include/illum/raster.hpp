@@ -378,8 +378,9 @@ void fill_triangle(const Program& program, const typename Program::triangle_stat
     }
 }
 
+/// All four components finite: v - v is 0 for finite v and NaN for +-Inf or NaN.
 inline bool finite4(const glm::vec4& p) noexcept {
-    return is_finite(p.x) && is_finite(p.y) && is_finite(p.z) && is_finite(p.w);
+    return ((p.x - p.x) + (p.y - p.y) + (p.z - p.z) + (p.w - p.w)) == 0.0f;
 }
 
 /// Bit k set when p is outside view-volume plane k (x<-w, x>w, y<-w, y>w, z<-w, z>w).
