@@ -204,6 +204,34 @@ TEST_CASE("flat shading is one colour per triangle while Gouraud varies inside i
     CHECK(hi - lo > 0.2f);
 }
 
+TEST_CASE("renderer: normals go through the inverse transpose of model_view and are renormalised",
+          "[renderer][transform]") {
+    // Vertex normals (3, 0, 3) (not unit) on a triangle, model_view = translate * scale(2, 1, 1).
+    // The eye-space normal is normalize(M^-T n) = normalize(0.5, 0, 1), so with one light at
+    // infinity along +z and k_d = 1 (Lambert, flat at the last vertex), I = 1 / sqrt(1.25).
+    // (Transforming by M itself would give normalize(2, 0, 1): I = 1 / sqrt(5).)
+    using C = gray_f;
+    mesh tri;
+    tri.positions = {{-0.4f, -0.8f, 0}, {0.4f, -0.8f, 0}, {-0.4f, 0.8f, 0}};
+    tri.normals.assign(3, glm::vec3(3, 0, 3));
+    tri.indices = {0, 1, 2};
+    const auto lights = std::tuple{directional_light<C>{{0, 0, 1}, C::gray_level(1)}};
+    using L = std::remove_const_t<decltype(lights)>;
+    renderer<C, flat_shading<>, lambert, L> r(lights);
+    r.options().view = {0, 0, 16, 16};
+    image<C> img(16, 16, C::splat(-1));
+    const glm::mat4 mv = glm::scale(glm::translate(glm::mat4(1), glm::vec3(0, 0, -2)), glm::vec3(2, 1, 1));
+    r.draw({img.view(), {}}, tri, material<C>::coefficients(0, 1, 0, 0), mv,
+           glm::ortho(-1.0f, 1.0f, -1.0f, 1.0f, 0.5f, 10.0f));
+    int covered = 0;
+    img.view().for_each([&](const C& c) {
+        if (c[0] == -1.0f) return;
+        ++covered;
+        CHECK(double(c[0]) == Approx(1 / std::sqrt(1.25)).epsilon(1e-6));
+    });
+    CHECK(covered > 20);
+}
+
 TEST_CASE("renderer: depth test keeps the nearer of two overlapping quads", "[renderer][depth]") {
     using C = gray_f;
     const auto lights = std::tuple{ambient_light<C>{C::gray_level(1)}};
