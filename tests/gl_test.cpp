@@ -384,6 +384,18 @@ TEST_CASE("Lit colour of a vertex: the GL 2.1 equation on analytic cases", "[gl]
         const auto c = gl.flat_colour({0, 0, 0}, {0, 0, 1});
         CHECK_THAT(c[0], WithinAbs(0.04 + (0.2 + 0.8) / 3.5, tol));
     }
+    SECTION("a positional light whose P / w overflows acts as its directional limit") {
+        set4(gl, LIGHT0, POSITION, 0, 0, 1, 1e-40f); // (0, 0, 1e40): beyond float
+        CHECK(gl.get_error() == NO_ERROR);
+        CHECK_THAT(gl.flat_colour({0, 0, 0}, {0, 0, 1})[0], WithinAbs(0.84, tol));
+        gl.lightf(LIGHT0, CONSTANT_ATTENUATION, 2); // limit 1/k0
+        CHECK_THAT(gl.flat_colour({0, 0, 0}, {0, 0, 1})[0], WithinAbs(0.04 + 0.8 / 2, tol));
+        gl.lightf(LIGHT0, LINEAR_ATTENUATION, 0.5f); // limit 0: ambient of the scene only
+        CHECK_THAT(gl.flat_colour({0, 0, 0}, {0, 0, 1})[0], WithinAbs(0.04, tol));
+        set4(gl, LIGHT0, POSITION, 0, 0, -1, -1e-40f); // negative w: the same point (0, 0, 1e40)
+        gl.lightf(LIGHT0, LINEAR_ATTENUATION, 0);
+        CHECK_THAT(gl.flat_colour({0, 0, 0}, {0, 0, 1})[0], WithinAbs(0.04 + 0.8 / 2, tol));
+    }
     SECTION("spot: (VP'.s)^e inside the cone, 0 (ambient too) outside") {
         // light at (0, 0, 2) pointing down -z; vertex at (x, 0, 0): angle atan(x / 2)
         set4(gl, LIGHT0, POSITION, 0, 0, 2, 1);

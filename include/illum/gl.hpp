@@ -914,23 +914,36 @@ private:
             const glm::vec3 dir = l.spot_direction;
             const bool has_dir = glm::dot(dir, dir) > 0.f;
             if (l.spot_cutoff != 180.f && !has_dir) continue; // undefined normalization: contributes nothing
-            if (l.position.w == 0.f) {
-                const glm::vec3 toward(l.position);
-                if (!(glm::dot(toward, toward) > 0.f)) continue; // no direction: VP undefined
-                float spot = 1.f;
+            const glm::vec3 point = glm::vec3(l.position) / (l.position.w != 0.f ? l.position.w : 1.f);
+            const bool at_infinity = l.position.w == 0.f || !illum::detail::gl_finite4(&point.x, 3);
+            if (at_infinity) { // w = 0, or so small that P / w overflows: the directional limit
+                const glm::dvec3 toward = glm::dvec3(glm::vec3(l.position)) * (l.position.w < 0.f ? -1.0 : 1.0);
+                if (!(glm::dot(toward, toward) > 0.0)) continue; // no direction: VP undefined
+                // the limit of att: 1 for w = 0 (GL), else 1/k0 when k1 = k2 = 0 and 0 otherwise
+                double factor = 1;
+                if (l.position.w != 0.f)
+                    factor = (l.linear_attenuation > 0.f || l.quadratic_attenuation > 0.f) ? 0.0
+                             : l.constant_attenuation > 0.f                                ? 1.0 / l.constant_attenuation
+                                                                                           : 1e30;
                 if (l.spot_cutoff != 180.f) {
-                    const float cosang = -glm::dot(glm::normalize(toward), glm::normalize(dir));
-                    const float cosc = float(std::cos(double(l.spot_cutoff) * std::numbers::pi / 180.0));
-                    spot = cosang >= cosc ? std::pow(cosang > 0.f ? cosang : 0.f, l.spot_exponent) : 0.f;
+                    const double cosang = -glm::dot(glm::normalize(toward), glm::normalize(glm::dvec3(dir)));
+                    const double cosc = double(float(std::cos(double(l.spot_cutoff) * std::numbers::pi / 180.0)));
+                    factor *= cosang >= cosc ? std::pow(cosang > 0.0 ? cosang : 0.0, double(l.spot_exponent)) : 0.0;
                 }
-                std::get<1>(set).emplace_back(toward, a * spot, d * spot, s * spot);
+                const auto scaled = [factor](rgba_f c) {
+                    for (std::size_t k = 0; k + 1 < 4; ++k) {
+                        const double v = double(c[k]) * factor;
+                        c[k] = v < double(std::numeric_limits<float>::max()) ? float(v) : std::numeric_limits<float>::max();
+                    }
+                    return c;
+                };
+                std::get<1>(set).emplace_back(glm::vec3(glm::normalize(toward)), scaled(a), scaled(d), scaled(s));
             } else {
-                const glm::vec3 pos = glm::vec3(l.position) / l.position.w;
                 attenuation att;
                 att.constant = l.constant_attenuation;
                 att.linear = l.linear_attenuation;
                 att.quadratic = l.quadratic_attenuation;
-                std::get<2>(set).emplace_back(pos, has_dir ? dir : glm::vec3(0, 0, -1), l.spot_cutoff, l.spot_exponent,
+                std::get<2>(set).emplace_back(point, has_dir ? dir : glm::vec3(0, 0, -1), l.spot_cutoff, l.spot_exponent,
                                               a, d, s, att);
             }
         }
