@@ -124,8 +124,9 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(dir);
 
     using clock = std::chrono::steady_clock;
-    const auto t0 = clock::now();
     context<> ours(width, height);
+    materials_scene(ours); // the second frame is timed (caches warm on both sides)
+    const auto t0 = clock::now();
     materials_scene(ours);
     const auto t1 = clock::now();
     std::vector<std::uint8_t> illum_rows(std::size_t(width) * height * 4);
@@ -138,6 +139,8 @@ int main(int argc, char** argv) {
         return 1;
     }
     mesa_gl gl;
+    materials_scene(gl); // first frame: llvmpipe compiles its shaders
+    glFinish();
     const auto t2 = clock::now();
     materials_scene(gl);
     glFinish();
@@ -158,7 +161,7 @@ int main(int argc, char** argv) {
     }
     const auto ms = [](auto d) { return std::chrono::duration<double, std::milli>(d).count(); };
     std::printf("gl_materials: %d x %d, max channel difference to Mesa %d, pixels differing by more than 1: %ld\n"
-                "  frame time: illum::gl %.2f ms, Mesa llvmpipe %.2f ms (one frame each, including setup)\n",
+                "  second-frame time: illum::gl %.2f ms, Mesa llvmpipe %.2f ms (12 spheres, 36864 triangles)\n",
                 width, height, worst, above_one, ms(t1 - t0), ms(t3 - t2));
     return 0;
 }
