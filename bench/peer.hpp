@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <limits>
 #include <cstdint>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -606,8 +607,6 @@ private:
 #endif
 
 // ---------------------------------------------------------------- systems under test
-
-#include <cstdio>
 
 namespace peer {
 

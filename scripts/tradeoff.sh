@@ -12,6 +12,9 @@ jobs=${JOBS:-2}
 min_time=${MIN_TIME:-0.2}
 out=$build/tradeoff
 mkdir -p "$out" docs
+# the source the binaries are built from (uncommitted changes under include/, bench/, tools/ noted)
+revision=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
+if [[ -n "$(git status --porcelain -- include bench tools 2>/dev/null)" ]]; then revision="$revision + uncommitted changes"; fi
 
 fresh=()
 if [[ ! -f "$build/CMakeCache.txt" ]]; then fresh=(-DILLUM_BUILD_TESTS=OFF -DILLUM_BUILD_EXAMPLES=OFF); fi
@@ -58,6 +61,6 @@ compiler=$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$build/CMakeCache.txt")
 compiler_version="$("$compiler" --version | head -n 1) (-O3 -DNDEBUG, CMake Release)"
 python3 scripts/tradeoff.py --accuracy "$out/accuracy.json" --peer1 "$out/peer_t1.json" --peer2 "$out/peer_t2.json" \
   --peer-default-malloc "$out/peer_default_malloc.json" ${illum_json:+--illum "$illum_json"} \
-  --compiler "$compiler_version" --load "1/5/15-minute load average at start: $load_start, at end: $load_end" --command "scripts/tradeoff.sh" \
+  --compiler "$compiler_version" --load "1/5/15-minute load average at start: $load_start, at end: $load_end" --command "scripts/tradeoff.sh" --revision "$revision" \
   --out-md docs/tradeoff.md --out-svg docs/tradeoff.svg
 echo "wrote docs/tradeoff.md and docs/tradeoff.svg" >&2

@@ -184,7 +184,6 @@ TEST_CASE("uv_sphere: counts, unit normals, outward counter-clockwise faces", "[
         CHECK(glm::length(face) > 0);                   // no degenerate triangle (poles skipped)
         CHECK(glm::dot(face, (a + b + c) / 3.f) > 0.f); // counter-clockwise seen from outside
     }
-    CHECK(peer::tess_20k.stacks * peer::tess_20k.slices > 0);
     CHECK(peer::uv_sphere(peer::tess_20k.stacks, peer::tess_20k.slices).triangle_count() == 19800u);
     CHECK_THROWS_AS(peer::uv_sphere(1, 12), illum::invalid_parameter);
     CHECK_THROWS_AS(peer::uv_sphere(10, 2), illum::invalid_parameter);
