@@ -5,6 +5,7 @@
 // buffer to the user's buffer, so a clear-only frame is measured too). The first frame of each
 // configuration (shader compile / JIT) is excluded. llvmpipe's thread count is read from
 // LP_NUM_THREADS once, when the first context is created: run the binary once per thread count.
+// MESA_SHADER_CACHE_DISABLE=true unless the environment sets it.
 // By default main() raises glibc's trim and mmap thresholds (mallopt) so llvmpipe's per-frame
 // scratch memory is not handed back to the kernel each frame; --peer_default_malloc keeps
 // glibc's defaults (that cost is measured and reported separately).
@@ -102,6 +103,9 @@ int main(int argc, char** argv) {
         mallopt(M_TRIM_THRESHOLD, 1 << 30);
         mallopt(M_MMAP_THRESHOLD, 32 << 20);
     }
+    // no on-disk shader cache: every run compiles its shaders the same way (the first frame,
+    // where that happens, is not timed anyway); an explicit setting in the environment wins
+    setenv("MESA_SHADER_CACHE_DISABLE", "true", 0);
     const char* threads = std::getenv("LP_NUM_THREADS");
     benchmark::AddCustomContext("lp_num_threads", threads ? threads : "default (core count)");
     benchmark::AddCustomContext("malloc", default_malloc ? "glibc defaults" : "mallopt trim=1GiB mmap=32MiB");
