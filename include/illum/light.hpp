@@ -215,7 +215,7 @@ struct spot_light {
         const vec3<S> s(S(E(direction_.x)), S(E(direction_.y)), S(E(direction_.z)));
         const S cos_angle = -dot3(l, s);
         const auto inside = S(E(cos_cutoff_)) <= cos_angle;
-        const S base = min(positive_part(cos_angle), S(E(1)));
+        const S base = detail::unit_clamp(cos_angle);
         const S spot = select(inside, S(math.pow(base, S(E(effective_exponent_)))), S(E(0)));
         if (att_.is_none()) return {l, spot};
         return {l, spot * att_(dot3(l, to_light))};

@@ -37,6 +37,18 @@ struct exact_math {
     }
 };
 
+namespace detail {
+/// x clamped to [0, 1], NaN to 0: the base of a power (MathPolicy::pow's domain). Written with
+/// select rather than min: with min here, GCC 12 -O3 gave wrong lanes for fixed_size_simd<float, 8>
+/// in simd_test (correct at -O2), apparently a code generation problem in std::experimental::min.
+template <class S>
+constexpr S unit_clamp(const S& x) noexcept {
+    using E = element_t<S>;
+    const S base = positive_part(x);
+    return select(base < S(E(1)), base, S(E(1)));
+}
+} // namespace detail
+
 /// v / |v|, or the zero vector when v is zero, NaN or infinite, so a degenerate normal or
 /// a light at the shaded point yields no directional light instead of NaN. Scale-safe: v is
 /// first scaled by an exact power of two when its largest component is tiny (denormal

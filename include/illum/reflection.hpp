@@ -53,8 +53,7 @@ struct phong {
     constexpr scalar_of<V> specular_term(const V& normal, const V& light_vector, const V& view_vector,
                                          scalar_of<V> shininess, const Math& math) const noexcept {
         const V reflected = reflect_about(light_vector, normal);
-        using S = scalar_of<V>;
-        return math.pow(min(positive_part(dot3(reflected, view_vector)), S(element_t<S>(1))), shininess);
+        return math.pow(detail::unit_clamp(dot3(reflected, view_vector)), shininess);
     }
 };
 
@@ -69,8 +68,7 @@ struct blinn_phong {
     constexpr scalar_of<V> specular_term(const V& normal, const V& light_vector, const V& view_vector,
                                          scalar_of<V> shininess, const Math& math) const noexcept {
         const V half_vector = safe_normalize(light_vector + view_vector, math);
-        using S = scalar_of<V>;
-        return math.pow(min(positive_part(dot3(normal, half_vector)), S(element_t<S>(1))), shininess);
+        return math.pow(detail::unit_clamp(dot3(normal, half_vector)), shininess);
     }
 };
 
