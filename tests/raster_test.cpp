@@ -138,12 +138,12 @@ TEST_CASE("a pixel-aligned rectangle covers exactly its pixels", "[raster][fill_
 namespace {
 /// Grid coordinates 0 = c_0 < c_1 < ... < c_n = extent mixing pixel centres (k + .5), pixel
 /// boundaries (k) and random 1/256-grid values.
-std::vector<float> grid_lines(int extent, std::mt19937& rng) {
+std::vector<float> grid_lines(int extent, std::mt19937& rng, float spacing = 3) {
     std::vector<float> lines{0.0f};
     std::uniform_int_distribution<int> kind(0, 2);
     float at = 0;
     while (true) {
-        const float base = at + 3.0f;
+        const float base = at + spacing;
         if (base >= float(extent) - 2) break;
         float next = base;
         switch (kind(rng)) {
@@ -161,14 +161,17 @@ std::vector<float> grid_lines(int extent, std::mt19937& rng) {
 
 TEST_CASE("watertight: random triangulations of the screen cover every pixel once", "[raster][watertight]") {
     std::mt19937 rng(1234);
-    for (int trial = 0; trial < 12; ++trial) {
-        const int width = 64, height = 64;
+    for (int trial = 0; trial < 16; ++trial) {
+        // trials 12..15: cells of ~40 px, so rows are wide enough for span trimming
+        const int width = trial < 12 ? 64 : 160, height = trial < 12 ? 64 : 128;
+        const float spacing = trial < 12 ? 3.0f : 37.0f;
         counted_target t(width, height);
         raster_options o = full_view(width, height);
         o.rule = trial % 2 ? edge_rule::top_left : edge_rule::bottom_left;
-        const std::vector<float> xs = grid_lines(width, rng), ys = grid_lines(height, rng);
-        // jitter interior vertices by up to 1/4 of the smallest cell (3 px) on a 1/256 grid
-        std::uniform_int_distribution<int> jitter(-190, 190);
+        const std::vector<float> xs = grid_lines(width, rng, spacing), ys = grid_lines(height, rng, spacing);
+        // jitter interior vertices by up to 1/4 of the smallest cell on a 1/256 grid
+        const int amplitude = int(spacing * 256 / 4) - 2;
+        std::uniform_int_distribution<int> jitter(-amplitude, amplitude);
         const bool jittered = trial >= 4;
         std::vector<glm::vec2> points;
         for (std::size_t j = 0; j < ys.size(); ++j)

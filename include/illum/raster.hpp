@@ -312,6 +312,30 @@ inline bool is_front_facing(const raster_context& ctx, double cross) noexcept {
     return ccw == ctx.ccw_is_front;
 }
 
+/// Narrows [begin, end) of one row to a superset of the columns c where the (biased) edge
+/// value e + step (c - first) >= 0, `e` being its value at column `first` (the row's
+/// bounding-box start). Returns false when no column qualifies. Computed in double with a
+/// one-pixel margin on each side; the exact integer test still decides every pixel.
+inline bool trim_span(std::int64_t e, std::int64_t step, int first, int& begin, int& end) noexcept {
+    if (step == 0) return e >= 0;
+    const double width = double(end - first);
+    const double crossing = -double(e) / double(step); // columns after `first` where e reaches 0
+    if (step > 0) {
+        if (e >= 0) return begin < end;
+        const double lo = crossing - 1;
+        if (lo >= width) return false;
+        if (lo > 0 && first + int(lo) > begin) begin = first + int(lo);
+    } else {
+        if (e < 0) return false;
+        const double hi = crossing + 2;
+        if (hi < width) {
+            const int limit = first + int(hi > 0 ? hi : 0);
+            if (limit < end) end = limit;
+        }
+    }
+    return begin < end;
+}
+
 /// Fills one snapped triangle: the hot loop. Edge functions are exact 64-bit integers
 /// stepped per pixel; a centre on an edge is inside only when the rule owns that edge.
 template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Overflow>
@@ -352,17 +376,31 @@ void fill_triangle(const Program& program, const typename Program::triangle_stat
     const float z0 = w0.z, z1 = w1.z, z2 = w2.z;
     const float depth_min = ctx.depth_min, depth_max = ctx.depth_max;
 
+    const std::int64_t sx0 = step_x[0] << bits, sx1 = step_x[1] << bits, sx2 = step_x[2] << bits;
+    const bool trim = tri.column_end - tri.column_begin > 16;
     for (int row = tri.row_begin; row < tri.row_end; ++row) {
         const std::int64_t py = std::int64_t(row) << bits;
-        const std::int64_t px = std::int64_t(tri.column_begin) << bits;
+        int begin = tri.column_begin, end = tri.column_end;
+        const std::int64_t px = std::int64_t(begin) << bits;
         std::int64_t e0 = origin[0] + step_x[0] * px + step_y[0] * py;
         std::int64_t e1 = origin[1] + step_x[1] * px + step_y[1] * py;
         std::int64_t e2 = origin[2] + step_x[2] * px + step_y[2] * py;
-        const std::int64_t sx0 = step_x[0] << bits, sx1 = step_x[1] << bits, sx2 = step_x[2] << bits;
+        if (trim) {
+            // a conservative span (a superset of the covered columns; the exact test below
+            // still decides each pixel), so wide triangles skip most of their bounding box
+            const int first = tri.column_begin;
+            if (!trim_span(e0 - bias[0], sx0, first, begin, end) || !trim_span(e1 - bias[1], sx1, first, begin, end) ||
+                !trim_span(e2 - bias[2], sx2, first, begin, end))
+                continue;
+            const std::int64_t skipped = begin - tri.column_begin;
+            e0 += sx0 * skipped;
+            e1 += sx1 * skipped;
+            e2 += sx2 * skipped;
+        }
         typename Program::colour_type* colour_row = target.colour.row(row);
         [[maybe_unused]] float* depth_row = nullptr;
         if constexpr (HasDepth) depth_row = target.depth.row(row);
-        for (int column = tri.column_begin; column < tri.column_end; ++column, e0 += sx0, e1 += sx1, e2 += sx2) {
+        for (int column = begin; column < end; ++column, e0 += sx0, e1 += sx1, e2 += sx2) {
             if (((e0 - bias[0]) | (e1 - bias[1]) | (e2 - bias[2])) < 0) continue;
             const std::array<float, 3> b{float(e0) / area, float(e1) / area, float(e2) / area};
             if constexpr (HasDepth) {
