@@ -101,9 +101,15 @@ TEMPLATE_TEST_CASE("max_intensity is the bound the shader reaches with N = L = V
     // Reached: at the origin with N = +z and V = +z every cosine and power is 1, att = 1/2.
     const C lit = make_shader(m, lights, blinn_phong{})(glm::vec<3, T>(0), glm::vec<3, T>(0, 0, 1));
     for (std::size_t i = 0; i < 3; ++i) CHECK(double(lit[i]) == Approx(double(bound[i])).epsilon(1e-6));
-    // With k0 = 0 there is no finite bound.
+    // With k0 = 0 there is no finite bound...
     const auto unbounded = std::tuple{point_light<C>({0, 0, 1}, C::gray_level(1), attenuation(0, 1, 0))};
     CHECK(std::isinf(max_intensity(m, unbounded)[0]));
+    // ...except on a channel the light cannot reach at all: 0, not Inf * 0 = NaN.
+    const auto red_only = std::tuple{point_light<C>({0, 0, 1}, C{{T(1), T(0), T(0)}}, attenuation(0, 0, 1))};
+    const C red_bound = max_intensity(material<C>::coefficients(T(0.2), T(0.5), T(0), T(1)), red_only);
+    CHECK(std::isinf(red_bound[0]));
+    CHECK(red_bound[1] == T(0));
+    CHECK(red_bound[2] == T(0));
 }
 
 TEMPLATE_TEST_CASE("adjust_material scales e, k_a, k_d, k_s so the reached maximum is 1", "[overflow][adjust]", float,

@@ -98,7 +98,9 @@ void add_light_bound(C& bound, const L& l, const material<C>& m) {
     } else {
         T att = 1;
         if constexpr (requires { l.falloff(); }) att = max_attenuation<C>(l.falloff());
-        bound += att * (l.ambient * m.ambient() + l.diffuse * m.diffuse() + l.specular * m.specular());
+        const C reach = l.ambient * m.ambient() + l.diffuse * m.diffuse() + l.specular * m.specular();
+        // a channel the light cannot reach adds 0, also when att is unbounded (no Inf * 0 = NaN)
+        for (std::size_t i = 0; i < C::channels; ++i) bound[i] = bound[i] + (reach[i] > T(0) ? att * reach[i] : T(0));
     }
 }
 template <class C, class E>
