@@ -1,6 +1,8 @@
 // illum::gl: an OpenGL 1.x fixed-function facade (lighting, transforms, immediate mode and vertex arrays) over illum's lights, materials, shader and rasterizer.
 #pragma once
 
+#include <algorithm>
+
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -881,22 +883,27 @@ private:
     }
 
     void draw_indexed(enum_type mode, const std::vector<std::uint32_t>& order) {
-        // gather only the referenced vertices, in index order
-        std::vector<vertex_in> verts(order.size());
-        for (std::size_t i = 0; i < order.size(); ++i) {
-            const auto* p = reinterpret_cast<const float*>(vertex_array_.data + std::size_t(order[i]) * std::size_t(vertex_array_.stride));
+        // gather each referenced vertex once (an indexed mesh references most vertices ~6
+        // times), so every array element is transformed and lit once per draw
+        std::vector<std::uint32_t> unique(order);
+        std::sort(unique.begin(), unique.end());
+        unique.erase(std::unique(unique.begin(), unique.end()), unique.end());
+        std::vector<vertex_in> verts(unique.size());
+        for (std::size_t i = 0; i < unique.size(); ++i) {
+            const auto* p = reinterpret_cast<const float*>(vertex_array_.data + std::size_t(unique[i]) * std::size_t(vertex_array_.stride));
             glm::vec4 pos(p[0], p[1], 0, 1);
             if (vertex_array_.size >= 3) pos.z = p[2];
             if (vertex_array_.size == 4) pos.w = p[3];
             glm::vec3 n = current_normal_;
             if (normal_array_enabled_ && normal_array_.data) {
-                const auto* q = reinterpret_cast<const float*>(normal_array_.data + std::size_t(order[i]) * std::size_t(normal_array_.stride));
+                const auto* q = reinterpret_cast<const float*>(normal_array_.data + std::size_t(unique[i]) * std::size_t(normal_array_.stride));
                 n = glm::vec3(q[0], q[1], q[2]);
             }
             verts[i] = {pos, n, current_colour_};
         }
         std::vector<std::uint32_t> seq(order.size());
-        for (std::size_t i = 0; i < seq.size(); ++i) seq[i] = std::uint32_t(i);
+        for (std::size_t i = 0; i < seq.size(); ++i)
+            seq[i] = std::uint32_t(std::lower_bound(unique.begin(), unique.end(), order[i]) - unique.begin());
         draw(mode, verts, seq);
         // GL: after DrawArrays with the normal array enabled, the current normal is undefined; left unchanged here.
     }
