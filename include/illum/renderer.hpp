@@ -18,6 +18,7 @@
 
 #include "color.hpp"
 #include "error.hpp"
+#include "execution.hpp"
 #include "illumination.hpp"
 #include "interpolate.hpp"
 #include "light.hpp"
@@ -54,6 +55,8 @@ inline bool finite_matrix(const glm::mat4& m) noexcept {
 /// Model, light set Lights (in EYE space), Overflow policy, viewer, math policy, screen
 /// interpolation (perspective_correct / screen_linear) and depth test. `renderer<>` is a
 /// Gouraud, Blinn-Phong, one ambient + one directional light, clamping renderer of rgb_f.
+/// Exec (execution.hpp): sequential_execution (default, the reference) or tiled_execution
+/// (threads over screen tiles; images bit-identical to sequential).
 /// Example:
 ///   renderer<> r(std::tuple{ambient_light<rgb_f>{rgb_f::gray_level(0.2f)},
 ///                           directional_light<rgb_f>{{0, 0, 1}, rgb_f::gray_level(1)}});
@@ -62,8 +65,8 @@ inline bool finite_matrix(const glm::mat4& m) noexcept {
 template <Colour C = rgb_f, class Interp = gouraud_shading, class Model = blinn_phong,
           class Lights = std::tuple<ambient_light<C>, directional_light<C>>, class Overflow = clamp_overflow,
           class ViewerT = infinite_viewer, class Math = exact_math, class ScreenInterpolation = perspective_correct,
-          class Depth = depth_less>
-    requires LightSet<Lights> && ReflectionModel<Model> && Viewer<ViewerT> && MathPolicy<Math> &&
+          class Depth = depth_less, class Exec = sequential_execution>
+    requires ExecutionPolicy<Exec> && LightSet<Lights> && ReflectionModel<Model> && Viewer<ViewerT> && MathPolicy<Math> &&
              OverflowPolicy<Overflow, C> && Interpolation<ScreenInterpolation> && DepthTest<Depth> &&
              detail::interpolator_for_policies<Interp, C, Lights, Model, ViewerT, Math>
 class renderer {
@@ -76,9 +79,9 @@ public:
 
     /// `lights_in_eye_space`: positions and directions already transformed by the view matrix.
     explicit renderer(Lights lights_in_eye_space, Model model = {}, ViewerT viewer = {}, Math math = {},
-                      Overflow overflow = {}, Interp interpolator = {})
+                      Overflow overflow = {}, Interp interpolator = {}, Exec execution = {})
         : lights_(std::move(lights_in_eye_space)), model_(model), viewer_(viewer), math_(math), overflow_(overflow),
-          interpolator_(interpolator) {}
+          interpolator_(interpolator), execution_(execution) {}
 
     /// Viewport, depth range, culling, front face, fill rule and subpixel precision used by
     /// draw() (validated there). Default: an empty viewport; set `options().view` first.
@@ -87,6 +90,9 @@ public:
     /// The eye-space lights; changes apply to the next draw() (which binds them to the material).
     const Lights& lights() const noexcept { return lights_; }
     Lights& lights() noexcept { return lights_; }
+    /// The execution policy (e.g. tiled_execution's threads and tile size), validated by draw().
+    Exec& execution() noexcept { return execution_; }
+    const Exec& execution() const noexcept { return execution_; }
 
     /// Draws mesh `m` with material `mat`: positions go to eye space by `model_view`, normals
     /// by the inverse transpose of its upper 3x3 (then renormalised), clip space by
@@ -107,6 +113,7 @@ public:
                         "model_view's upper 3x3 must be invertible (normals use its inverse transpose)");
         detail::validate_options(options_, target.colour.width(), target.colour.height(), "renderer::draw");
         detail::validate_target(target, "renderer::draw");
+        detail::validate_execution(execution_, "renderer::draw");
         if (target.colour.empty() || m.indices.empty()) return;
 
         const shader_type shader = make_shader(mat, lights_, model_, viewer_, math_);
@@ -115,19 +122,36 @@ public:
         const std::size_t n = m.positions.size();
         std::vector<glm::vec3> eye_positions(n);
         std::vector<clip_vertex<varying_type>> vertices(n);
-        for (std::size_t i = 0; i < n; ++i) {
+        const auto vertex_stage = [&](std::size_t i) {
             const glm::vec4 eye = model_view * glm::vec4(m.positions[i], 1.0f);
             eye_positions[i] = glm::vec3(eye);
             glm::vec3 normal{0, 0, 0};
             if (!m.normals.empty()) normal = safe_normalize(normal_matrix * m.normals[i], exact_math{});
             vertices[i].position = projection * eye;
             vertices[i].varying = interpolator_.vertex(shader, eye_vertex{eye_positions[i], normal});
-        }
+        };
+        if constexpr (Exec::tiled)
+            detail::parallel_for(execution_.thread_count(), n, vertex_stage);
+        else
+            for (std::size_t i = 0; i < n; ++i) vertex_stage(i);
 
         const detail::raster_context ctx =
             detail::make_context(options_, target.colour.width(), target.colour.height());
         interpolator_program<Interp, shader_type> program{&interpolator_, &shader, {0, 0, 1}};
         const auto run = [&]<bool HasDepth>() {
+            if constexpr (Exec::tiled) {
+                const auto prepare = [&](interpolator_program<Interp, shader_type>& p, std::size_t t) {
+                    const std::uint32_t i0 = m.indices[3 * t], i1 = m.indices[3 * t + 1], i2 = m.indices[3 * t + 2];
+                    p.face_normal = safe_normalize(
+                        glm::cross(eye_positions[i1] - eye_positions[i0], eye_positions[i2] - eye_positions[i0]),
+                        exact_math{});
+                };
+                detail::draw_tiled<Depth, ScreenInterpolation, HasDepth>(
+                    execution_.thread_count(), execution_.tile_size(), program, prepare, ctx,
+                    std::span<const clip_vertex<varying_type>>(vertices), std::span<const std::uint32_t>(m.indices),
+                    provoking_slot_v<Interp>, target, overflow_);
+                return;
+            }
             for (std::size_t t = 0; t + 2 < m.indices.size(); t += 3) {
                 const std::uint32_t i0 = m.indices[t], i1 = m.indices[t + 1], i2 = m.indices[t + 2];
                 program.face_normal = safe_normalize(
@@ -154,6 +178,7 @@ private:
     [[no_unique_address]] Math math_;
     [[no_unique_address]] Overflow overflow_;
     [[no_unique_address]] Interp interpolator_;
+    [[no_unique_address]] Exec execution_;
     raster_options options_{};
 };
 

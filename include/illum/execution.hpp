@@ -1,0 +1,302 @@
+// Execution policies (sequential, or threads over screen tiles that give bit-identical images) and the tiled triangle driver the renderer uses.
+#pragma once
+
+#include <algorithm>
+#include <atomic>
+#include <concepts>
+#include <cstddef>
+#include <cstdint>
+#include <exception>
+#include <span>
+#include <thread>
+#include <type_traits>
+#include <vector>
+
+#include "error.hpp"
+#include "raster.hpp"
+
+namespace illum {
+
+/// How the renderer spreads a draw over threads. Requires:
+/// - `static constexpr bool tiled`: false = one thread, the triangles in submission order
+///   (the reference); true = the tiled pipeline (see tiled_execution);
+/// - `thread_count() -> unsigned` and `tile_size() -> int` (only read when tiled);
+/// - trivially copyable (it is stored by value and copied into draws).
+template <class E>
+concept ExecutionPolicy = std::is_trivially_copyable_v<E> && requires(const E& e) {
+    requires std::same_as<std::remove_cv_t<decltype(E::tiled)>, bool>;
+    typename std::bool_constant<E::tiled>; // a constant expression
+    { e.thread_count() } -> std::same_as<unsigned>;
+    { e.tile_size() } -> std::same_as<int>;
+};
+
+namespace detail {
+/// std::thread::hardware_concurrency(), or 1 when the platform cannot tell (it returns 0).
+inline unsigned default_thread_count() noexcept {
+    const unsigned n = std::thread::hardware_concurrency();
+    return n > 0 ? n : 1;
+}
+} // namespace detail
+
+/// Today's behaviour and the default: one thread, triangles drawn in submission order.
+struct sequential_execution {
+    static constexpr bool tiled = false;
+    unsigned thread_count() const noexcept { return 1; }
+    int tile_size() const noexcept { return 0; }
+};
+
+/// Threads over screen tiles. A draw runs in three phases: (1) the vertex stage split into
+/// `threads` contiguous ranges; (2) every triangle's screen bounding box found (clip
+/// rejection, snapping and face culling exactly as the rasterizer does them) and the triangle
+/// binned into the `tile` x `tile`-pixel tiles the box touches, in submission order;
+/// (3) threads take tiles from a shared counter and draw each tile's triangles in submission
+/// order with the tile as scissor rectangle. Every pixel sees the same triangles in the same
+/// order with the same arithmetic as sequential_execution, so images are BIT-IDENTICAL.
+/// Rules (checked by the draw, invalid_parameter otherwise): 1 <= threads <= 1024,
+/// 1 <= tile <= 2^16. A tile grid over 2^16 tiles is coarsened (larger tiles; the image is
+/// unaffected). Per-triangle setup (e.g. flat shading's evaluation) runs once per tile the
+/// triangle touches.
+struct tiled_execution {
+    static constexpr bool tiled = true;
+    unsigned threads = detail::default_thread_count();
+    int tile = 64;
+    unsigned thread_count() const noexcept { return threads; }
+    int tile_size() const noexcept { return tile; }
+};
+
+static_assert(ExecutionPolicy<sequential_execution> && ExecutionPolicy<tiled_execution>);
+
+namespace detail {
+
+inline constexpr unsigned max_execution_threads = 1024;
+inline constexpr int max_tile_size = 1 << 16;
+inline constexpr std::size_t max_tiles = std::size_t(1) << 16;
+
+/// Throws invalid_parameter for a tiled policy with threads outside [1, 1024] or tile
+/// outside [1, 2^16]; nothing to check for sequential policies.
+template <ExecutionPolicy E>
+void validate_execution(const E& e, const char* where) {
+    if constexpr (E::tiled) {
+        require(e.thread_count() >= 1 && e.thread_count() <= max_execution_threads, where,
+                "execution policy threads must be in [1, 1024]");
+        require(e.tile_size() >= 1 && e.tile_size() <= max_tile_size, where,
+                "execution policy tile must be in [1, 65536] pixels");
+    }
+}
+
+/// [begin, end) of part `w` of `parts` contiguous, nearly equal parts of [0, n).
+inline std::pair<std::size_t, std::size_t> chunk(std::size_t n, unsigned parts, unsigned w) noexcept {
+    // n * k stays below 2^64: n counts vertices or triangles (< 2^53) and k <= 1024
+    const auto at = [&](unsigned k) { return n / parts * k + n % parts * k / parts; };
+    return {at(w), at(w + 1)};
+}
+
+/// Runs body(worker) for worker = 0 .. workers - 1, worker 0 on the calling thread, the rest
+/// on new threads, and joins them all. The first exception thrown by a body is rethrown
+/// after every worker has finished.
+template <class F>
+void run_workers(unsigned workers, const F& body) {
+    if (workers <= 1) {
+        body(0u);
+        return;
+    }
+    std::vector<std::exception_ptr> errors(workers);
+    {
+        std::vector<std::jthread> pool;
+        pool.reserve(workers - 1);
+        const auto guarded = [&](unsigned w) {
+            try {
+                body(w);
+            } catch (...) {
+                errors[w] = std::current_exception();
+            }
+        };
+        for (unsigned w = 1; w < workers; ++w) pool.emplace_back(guarded, w);
+        guarded(0u);
+    } // joins
+    for (const std::exception_ptr& e : errors)
+        if (e) std::rethrow_exception(e);
+}
+
+/// Runs body(i) for every i in [0, n) split into `workers` contiguous ranges.
+template <class F>
+void parallel_for(unsigned workers, std::size_t n, const F& body) {
+    if (n == 0) return;
+    const unsigned used = unsigned(std::min<std::size_t>(workers, n));
+    run_workers(used, [&](unsigned w) {
+        const auto [begin, end] = chunk(n, used, w);
+        for (std::size_t i = begin; i < end; ++i) body(i);
+    });
+}
+
+/// The pixel rectangle [column_begin, column_end) x [row_begin, row_end) a triangle can write
+/// within ctx's scissor: false when raster_one certainly writes nothing (non-finite corner,
+/// all corners outside one view-volume plane, zero snapped area, no pixel centre in its box,
+/// culled). Same computations as raster_one's unclipped path; triangles that need clipping
+/// get the whole scissor rectangle. The box is widened by one pixel on each side as a margin.
+template <class V>
+bool triangle_pixel_box(const raster_context& ctx, const clip_vertex<V>& a, const clip_vertex<V>& b,
+                        const clip_vertex<V>& c, int box[4]) noexcept {
+    if (!finite4(a.position) || !finite4(b.position) || !finite4(c.position)) return false;
+    const unsigned code_a = outcode(a.position), code_b = outcode(b.position), code_c = outcode(c.position);
+    if (code_a & code_b & code_c) return false;
+    const glm::vec4* pos[3] = {&a.position, &b.position, &c.position};
+    bool simple = ((code_a | code_b | code_c) & 0x30u) == 0;
+    for (int i = 0; i < 3 && simple; ++i) {
+        const glm::vec4& p = *pos[i];
+        const double w = p.w;
+        simple = w >= min_clip_w && std::abs(double(p.x)) <= ctx.guard_x * w && std::abs(double(p.y)) <= ctx.guard_y * w;
+    }
+    if (!simple) {
+        box[0] = ctx.column_begin;
+        box[1] = ctx.column_end;
+        box[2] = ctx.row_begin;
+        box[3] = ctx.row_end;
+        return true;
+    }
+    window_vertex win[3];
+    for (int i = 0; i < 3; ++i) {
+        const glm::vec4& p = *pos[i];
+        const float inv_w = 1.0f / p.w;
+        win[i] = {p.x * inv_w * ctx.scale_x + ctx.offset_x, p.y * inv_w * ctx.scale_y + ctx.offset_y,
+                  p.z * inv_w * ctx.scale_z + ctx.offset_z, inv_w};
+    }
+    fixed_triangle tri;
+    std::int64_t cross = 0;
+    if (!snap_triangle(ctx, win, tri, cross)) return false;
+    if (!survives_cull(ctx.cull, is_front_facing(ctx, double(cross)))) return false;
+    box[0] = std::max(tri.column_begin - 1, ctx.column_begin);
+    box[1] = std::min(tri.column_end + 1, ctx.column_end);
+    box[2] = std::max(tri.row_begin - 1, ctx.row_begin);
+    box[3] = std::min(tri.row_end + 1, ctx.row_end);
+    return true;
+}
+
+/// The tile grid over ctx's scissor rectangle: `size`-pixel square tiles from its top-left
+/// corner (the last column / row of tiles may be narrower).
+struct tile_grid {
+    int size, columns, rows, x0, y0, x1, y1;
+    std::size_t count() const noexcept { return std::size_t(columns) * std::size_t(rows); }
+};
+
+inline tile_grid make_tile_grid(const raster_context& ctx, int tile) noexcept {
+    const int w = ctx.column_end - ctx.column_begin, h = ctx.row_end - ctx.row_begin;
+    long long size = tile;
+    const auto tiles = [&](long long s) {
+        return ((w + s - 1) / s) * ((h + s - 1) / s);
+    };
+    while (tiles(size) > (long long)max_tiles) size *= 2; // coarsen huge grids
+    const int s = int(size);
+    return {s, int((w + s - 1) / s), int((h + s - 1) / s), ctx.column_begin, ctx.row_begin, ctx.column_end,
+            ctx.row_end};
+}
+
+/// Draws indexed triangles with the tiled pipeline (phases 2 and 3 of tiled_execution).
+/// `prepare(program, t)` sets per-triangle state of a worker's copy of `program` before
+/// triangle t (0-based) is drawn, e.g. the renderer's face normal. Same result as calling
+/// raster_one for every triangle in order with the full scissor.
+template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Prepare, class Overflow>
+void draw_tiled(unsigned threads, int tile, const Program& program, const Prepare& prepare,
+                const raster_context& ctx, std::span<const clip_vertex<typename Program::varying>> vertices,
+                std::span<const std::uint32_t> indices, int provoking_slot,
+                const render_target<typename Program::colour_type>& target, const Overflow& overflow) {
+    if (ctx.column_begin >= ctx.column_end || ctx.row_begin >= ctx.row_end) return;
+    const tile_grid grid = make_tile_grid(ctx, tile);
+    const std::size_t triangles = indices.size() / 3;
+    if (triangles == 0) return;
+    // phase 2a: tile range of every triangle (columns, rows; empty when it draws nothing)
+    struct tile_range {
+        std::int32_t c0, c1, r0, r1;
+    };
+    std::vector<tile_range> ranges(triangles);
+    parallel_for(threads, triangles, [&](std::size_t t) {
+        int box[4];
+        const auto& a = vertices[indices[3 * t]];
+        const auto& b = vertices[indices[3 * t + 1]];
+        const auto& c = vertices[indices[3 * t + 2]];
+        if (!triangle_pixel_box(ctx, a, b, c, box) || box[0] >= box[1] || box[2] >= box[3]) {
+            ranges[t] = {0, 0, 0, 0};
+            return;
+        }
+        ranges[t] = {(box[0] - grid.x0) / grid.size, (box[1] - 1 - grid.x0) / grid.size + 1,
+                     (box[2] - grid.y0) / grid.size, (box[3] - 1 - grid.y0) / grid.size + 1};
+    });
+    // phase 2b: counting sort into per-tile lists, submission order kept
+    const std::size_t tiles = grid.count();
+    std::vector<std::uint32_t> start(tiles + 1, 0);
+    for (const tile_range& r : ranges)
+        for (int y = r.r0; y < r.r1; ++y)
+            for (int x = r.c0; x < r.c1; ++x) ++start[std::size_t(y) * grid.columns + x + 1];
+    for (std::size_t i = 0; i < tiles; ++i) start[i + 1] += start[i];
+    std::vector<std::uint32_t> binned(start[tiles]);
+    {
+        std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+        for (std::size_t t = 0; t < triangles; ++t) {
+            const tile_range& r = ranges[t];
+            for (int y = r.r0; y < r.r1; ++y)
+                for (int x = r.c0; x < r.c1; ++x) binned[fill[std::size_t(y) * grid.columns + x]++] = std::uint32_t(t);
+        }
+    }
+    // phase 3: workers take tiles
+    std::atomic<std::size_t> next{0};
+    const unsigned workers = unsigned(std::min<std::size_t>(threads, tiles));
+    run_workers(workers, [&](unsigned) {
+        Program local = program;
+        for (;;) {
+            const std::size_t k = next.fetch_add(1, std::memory_order_relaxed);
+            if (k >= tiles) break;
+            if (start[k] == start[k + 1]) continue;
+            const int tx = int(k % std::size_t(grid.columns)), ty = int(k / std::size_t(grid.columns));
+            raster_context scissored = ctx;
+            scissored.column_begin = grid.x0 + tx * grid.size;
+            scissored.column_end = std::min(scissored.column_begin + grid.size, grid.x1);
+            scissored.row_begin = grid.y0 + ty * grid.size;
+            scissored.row_end = std::min(scissored.row_begin + grid.size, grid.y1);
+            for (std::uint32_t i = start[k]; i < start[k + 1]; ++i) {
+                const std::size_t t = binned[i];
+                prepare(local, t);
+                raster_one<Depth, Interp, HasDepth>(local, scissored, vertices[indices[3 * t]],
+                                                    vertices[indices[3 * t + 1]], vertices[indices[3 * t + 2]],
+                                                    provoking_slot, target, overflow);
+            }
+        }
+    });
+}
+
+} // namespace detail
+
+/// Rasterizes indexed triangles like draw_triangles() (same semantics, same validation), with
+/// execution policy `exec`: sequential_execution is draw_triangles itself; tiled_execution
+/// bins the triangles into tiles drawn by `exec.threads` threads, bit-identical to it.
+template <DepthTest Depth = depth_less, Interpolation Interp = perspective_correct, class Overflow = clamp_overflow,
+          RasterProgram Program, ExecutionPolicy Exec>
+    requires OverflowPolicy<Overflow, typename Program::colour_type>
+void draw_triangles(const Exec& exec, const Program& program, const raster_options& options,
+                    std::span<const clip_vertex<typename Program::varying>> vertices,
+                    std::span<const std::uint32_t> indices, int provoking_slot,
+                    render_target<typename Program::colour_type> target, const Overflow& overflow = {}) {
+    if constexpr (!Exec::tiled) {
+        draw_triangles<Depth, Interp>(program, options, vertices, indices, provoking_slot, target, overflow);
+    } else {
+        detail::validate_execution(exec, "draw_triangles");
+        detail::validate_options(options, target.colour.width(), target.colour.height(), "draw_triangles");
+        detail::validate_target(target, "draw_triangles");
+        detail::require(provoking_slot >= 0 && provoking_slot <= 2, "draw_triangles",
+                        "provoking_slot must be 0, 1 or 2");
+        detail::require(indices.size() % 3 == 0, "draw_triangles", "indices.size() must be a multiple of 3");
+        for (std::uint32_t i : indices)
+            detail::require(i < vertices.size(), "draw_triangles", "every index must be < vertices.size()");
+        if (target.colour.empty()) return;
+        const detail::raster_context ctx =
+            detail::make_context(options, target.colour.width(), target.colour.height());
+        const auto nothing = [](Program&, std::size_t) noexcept {};
+        if (target.depth.empty())
+            detail::draw_tiled<Depth, Interp, false>(exec.thread_count(), exec.tile_size(), program, nothing, ctx,
+                                                     vertices, indices, provoking_slot, target, overflow);
+        else
+            detail::draw_tiled<Depth, Interp, true>(exec.thread_count(), exec.tile_size(), program, nothing, ctx,
+                                                    vertices, indices, provoking_slot, target, overflow);
+    }
+}
+
+} // namespace illum
