@@ -6,17 +6,27 @@ illum_add_test(fast_math_test)
 # two paths). simd_test uses the default target ISA (SSE2: 4 float lanes); simd_native_test
 # the build machine's (AVX-512 here: 16 lanes), the configuration the benchmarks measure.
 illum_add_test(simd_test)
-illum_add_test(simd_native_test simd_test.cpp)
-target_compile_options(simd_native_test PRIVATE -march=native)
-foreach(t simd_test simd_native_test)
+set(ILLUM_SIMD_TESTS simd_test)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # Only with GCC: clang 14 with libstdc++ 12's <experimental/simd> and -march=native (AVX-512
+  # bitmask ABI) was observed to give wrong lanes for where()/comparisons (basic select
+  # results wrong); at the default ISA (simd_test) clang passes, with ASan + UBSan.
+  illum_add_test(simd_native_test simd_test.cpp)
+  target_compile_options(simd_native_test PRIVATE -march=native)
+  list(APPEND ILLUM_SIMD_TESTS simd_native_test)
+endif()
+foreach(t ${ILLUM_SIMD_TESTS})
   target_compile_options(${t} PRIVATE -ffp-contract=off)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     # GCC 12 warns inside its own avx512fintrin.h (_mm512_undefined_ps) when inlining sqrt.
     target_compile_options(${t} PRIVATE -Wno-uninitialized)
-    # Observed: with GCC 12.2 at -O3 (Release) the fixed_size_simd<float, 8> cases of this
-    # file (and only they, only in the full translation unit) differ from the scalar path; the
-    # same file passes at -O0 and -O2 with GCC and under clang 14 with ASan + UBSan. Not
-    # root-caused (a reduced file passes at -O3); built at -O2 until it is.
-    target_compile_options(${t} PRIVATE -O2)
   endif()
 endforeach()
+if(TARGET simd_native_test)
+  # Observed with GCC 12.2, -march=native (AVX-512) and -O3 only: the fixed_size_simd<float, 8>
+  # shader case of this file crashes (stack corrupted inside shader::shade_parts); it passes
+  # at -O2 with -march=native, at -O3 without it (simd_test), and under clang 14 with ASan +
+  # UBSan at the default ISA. Not root-caused; built at -O2 until it is. native_simd<float> (what the benchmarks
+  # use) passes at every level.
+  target_compile_options(simd_native_test PRIVATE -O2)
+endif()

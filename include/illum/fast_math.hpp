@@ -84,7 +84,10 @@ struct fast_pow_math {
         using layout = detail::ieee_layout<E>;
         using U = typename A::bits;
         const S log_x = log2(x);
-        const S y = min(max(n * log_x, S(layout::min_exponent)), S(layout::max_exponent));
+        // clamp with selects, not min/max: see simd.hpp on std::experimental::min under GCC 12
+        const S unclamped = n * log_x;
+        const S y = select(unclamped < S(layout::min_exponent), S(layout::min_exponent),
+                           select(S(layout::max_exponent) < unclamped, S(layout::max_exponent), unclamped));
         // exp2(y)
         const S shifted = y + S(layout::round_magic);
         const S k = shifted - S(layout::round_magic);
@@ -203,7 +206,7 @@ public:
     S pow(S x, S n) const noexcept {
         using E = element_t<S>;
         using A = detail::ieee_access<S>;
-        const S clamped = min(positive_part(x), S(E(1)));
+        const S clamped = detail::unit_clamp(x); // [0, 1], NaN -> 0
         const S position = clamped * S(E(Size - 1));
         const auto index = A::to_index(position); // in [0, Size - 1]
         const S weight = position - A::index_to_value(index);

@@ -18,7 +18,9 @@
 namespace illum {
 
 /// The native batch of floats: 16 lanes with AVX-512 (-march=native here), 8 with AVX2,
-/// 4 with SSE2. Any `std::experimental::simd<float or double, Abi>` works the same way,
+/// 4 with SSE2. Tested: GCC 12 at every ISA; clang 14 at the default ISA only (with
+/// libstdc++ 12's <experimental/simd> and AVX-512 enabled, clang 14 was observed to produce
+/// wrong where()/select lanes, so do not use clang with -march=native here). Any `std::experimental::simd<float or double, Abi>` works the same way,
 /// e.g. `std::experimental::fixed_size_simd<float, 8>`.
 using batch_f = std::experimental::native_simd<float>;
 /// The native batch of doubles.
@@ -41,8 +43,13 @@ struct scalar_traits<std::experimental::simd<T, Abi>> {
         std::experimental::where(m, r) = a;
         return r;
     }
-    static batch max(const batch& a, const batch& b) noexcept { return std::experimental::max(a, b); }
-    static batch min(const batch& a, const batch& b) noexcept { return std::experimental::min(a, b); }
+    /// a > b ? a : b per lane, the scalar rule (NaN in a gives b). Written with a select:
+    /// std::experimental::min/max on fixed_size_simd<float, 8> gave wrong lanes at GCC 12
+    /// -O3 in tests/simd_test.cpp. Unqualified calls in illum:: may still pick
+    /// std::experimental::max/min by argument-dependent lookup (they are more specialised).
+    static batch max(const batch& a, const batch& b) noexcept { return select(b < a, a, b); }
+    /// a < b ? a : b per lane (NaN in a gives b).
+    static batch min(const batch& a, const batch& b) noexcept { return select(a < b, a, b); }
     static batch abs(const batch& a) noexcept { return std::experimental::abs(a); }
     static batch sqrt(const batch& a) noexcept { return std::experimental::sqrt(a); }
     /// a where a > 0, else 0 (NaN lanes give 0).
