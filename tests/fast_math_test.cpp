@@ -60,7 +60,7 @@ long double max_abs_error(F&& approx, T n, const std::vector<T>& xs, bool& all_f
 
 } // namespace
 
-TEMPLATE_TEST_CASE("fast_pow_math: |pow - x^n| <= 2e-6 over a dense sweep", "[fast_math][pow]", float, double) {
+TEMPLATE_TEST_CASE("fast_pow_math: |pow - x^n| <= 1e-6 over a dense sweep", "[fast_math][pow]", float, double) {
     using T = TestType;
     const auto xs = x_sweep<T>();
     long double worst = 0;
@@ -68,7 +68,7 @@ TEMPLATE_TEST_CASE("fast_pow_math: |pow - x^n| <= 2e-6 over a dense sweep", "[fa
     for (T n : n_sweep<T>()) {
         const long double e = max_abs_error([](T x, T k) { return fast_pow_math::pow(x, k); }, n, xs, finite);
         INFO("n = " << n << " max abs error " << double(e));
-        CHECK(e <= 2e-6L);
+        CHECK(e <= 1e-6L);
         worst = std::max(worst, e);
     }
     CHECK(finite);
@@ -87,13 +87,13 @@ TEMPLATE_TEST_CASE("fast_pow_math: exact cases and extremes", "[fast_math][pow]"
     }
     // 0^1e-6 = 0 but (1e-30)^1e-6 = exp(-6.9e-5): the discontinuity at 0 is kept
     CHECK(fast_pow_math::pow(T(0), T(1e-6)) == T(0));
-    CHECK(double(fast_pow_math::pow(T(1e-30), T(1e-6))) == Approx(std::exp(1e-6 * std::log(1e-30))).margin(2e-6));
+    CHECK(double(fast_pow_math::pow(T(1e-30), T(1e-6))) == Approx(std::exp(1e-6 * std::log(1e-30))).margin(1e-6));
     CHECK(double(fast_pow_math::pow(T(1) - T(1e-7), T(1e4))) ==
-          Approx(double(reference_pow(T(1) - T(1e-7), T(1e4)))).margin(2e-6));
+          Approx(double(reference_pow(T(1) - T(1e-7), T(1e4)))).margin(1e-6));
     // slightly outside the domain (N.H a rounding error above 1): finite, close to x^n
     CHECK(std::isfinite(fast_pow_math::pow(T(1.0001), T(1e4))));
     CHECK(std::isfinite(fast_pow_math::pow(T(2), T(1e4))));
-    CHECK(fast_pow_math::pow(T(0.25), T(0.5)) == Approx(0.5).margin(2e-6));
+    CHECK(fast_pow_math::pow(T(0.25), T(0.5)) == Approx(0.5).margin(1e-6));
 }
 
 TEMPLATE_TEST_CASE("fast_pow_math::log2 relative error <= 1.6e-6", "[fast_math][pow]", float, double) {
@@ -293,7 +293,7 @@ TEMPLATE_TEST_CASE("fast policies inside the equation: Blinn-Phong highlight wit
     const double tol = 64 * std::numeric_limits<T>::epsilon();
     CHECK(double(make_shader(m, lights, blinn_phong{}, infinite_viewer{}, exact_math{})(p, n)[1]) == Approx(expected).margin(tol));
     CHECK(double(make_shader(m, lights, blinn_phong{}, infinite_viewer{}, fast_pow_math{})(p, n)[1]) ==
-          Approx(expected).margin(0.5 * 2e-6 + tol));
+          Approx(expected).margin(0.5 * 1e-6 + tol));
     CHECK(double(make_shader(m, lights, blinn_phong{}, infinite_viewer{}, table_pow_math<>{16.0})(p, n)[1]) ==
           Approx(expected).margin(0.5 * table_bound(16, 256) + tol));
     const double schlick = n_dot_h / (16 - 16 * n_dot_h + n_dot_h);

@@ -70,7 +70,8 @@ struct ieee_layout {
 /// |2^y' - 2^y| <= 2^y (ln 2 |y| rho_log + rho_exp) <= rho_log / e + rho_exp whatever n is.
 ///
 /// Error bound (float and double, checked by tests/fast_math_test.cpp over a dense sweep):
-/// |fast_pow_math::pow(x, n) - x^n| <= 2e-6 for x in [0, 1], n in [0, 1e4]. Exact cases:
+/// |fast_pow_math::pow(x, n) - x^n| <= 1e-6 for x in [0, 1], n in [0, 1e4] (the analysis:
+/// 1.6e-6 / e + 1.7e-7 + float rounding ~ 9.6e-7; measured maximum 4.9e-7). Exact cases:
 /// x^0 = 1 (including 0^0 = 1), 1^n = 1, 0^n = 0 for n > 0. Results below 2^-126 (float)
 /// may be returned as 2^-126 instead of the true tiny value (absolute error < 1.2e-38).
 /// Never NaN or Inf for x in [0, 2] and finite n >= 0.
