@@ -176,12 +176,13 @@ struct schlick_math {
 /// the lookup, so the index is always in bounds.
 ///
 /// Error bound for the tabulated n, with h = 1/(Size - 1) (linear interpolation error
-/// h^2/8 max|f''|, f'' = n(n-1) x^(n-2); checked by tests): 
+/// h^2/8 max|f''|, f'' = n(n-1) x^(n-2); checked by tests):
 ///   n = 0 or n = 1: exact up to float rounding of the table (<= 6e-8);
 ///   1 < n < 2:      <= h^n / 4 + 1.2e-7;
 ///   n >= 2:         <= n (n - 1) h^2 / 8 + 1.2e-7;
 ///   0 < n < 1:      <= h^n + 1.2e-7 (the first interval; ~1 for n -> 0).
-/// With Size = 256: 2.4e-5 at n = 4, 4.6e-4 at n = 16, 7.6e-3 at n = 64, 3.1e-2 at n = 128.
+/// With Size = 256 the bound is 2.3e-5 at n = 4, 4.6e-4 at n = 16, 7.8e-3 at n = 64 and
+/// 3.1e-2 at n = 128 (measured: 2.3e-5, 4.5e-4, 6.9e-3, 2.5e-2).
 /// pow(1, n) = 1 exactly (the table is padded so x = 1 interpolates with weight 0).
 template <std::size_t Size = 256>
 class table_pow_math {
