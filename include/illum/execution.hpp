@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "error.hpp"
+#include "interpolate.hpp"
 #include "raster.hpp"
 
 namespace illum {
@@ -65,6 +66,25 @@ struct tiled_execution {
 };
 
 static_assert(ExecutionPolicy<sequential_execution> && ExecutionPolicy<tiled_execution>);
+
+/// How the renderer evaluates fragments: `F::lanes` (fragments shaded per shader call) and
+/// `F::program<I, Shader>`, the raster program it runs for interpolator I and shader Shader
+/// (interpolator_program's members `interpolator`, `shader`, `face_normal`; optionally
+/// `finish(overflow)`, called after the last triangle of a draw or of a thread).
+template <class F>
+concept FragmentPolicy = std::is_empty_v<F> && std::is_trivially_copyable_v<F> && requires {
+    { F::lanes } -> std::convertible_to<std::size_t>;
+    requires F::lanes >= 1;
+};
+
+/// One fragment per shader call: the reference (and the default).
+struct scalar_fragments {
+    static constexpr std::size_t lanes = 1;
+    template <class I, class Shader>
+    using program = interpolator_program<I, Shader>;
+};
+
+static_assert(FragmentPolicy<scalar_fragments>);
 
 namespace detail {
 
@@ -191,6 +211,12 @@ inline tile_grid make_tile_grid(const raster_context& ctx, int tile) noexcept {
             ctx.row_end};
 }
 
+/// Calls program.finish(overflow) when the program has one (queued fragments), else nothing.
+template <class Program, class Overflow>
+void finish_program(const Program& program, const Overflow& overflow) noexcept {
+    if constexpr (requires { program.finish(overflow); }) program.finish(overflow);
+}
+
 /// Draws indexed triangles with the tiled pipeline (phases 2 and 3 of tiled_execution).
 /// `prepare(program, t)` sets per-triangle state of a worker's copy of `program` before
 /// triangle t (0-based) is drawn, e.g. the renderer's face normal. Same result as calling
@@ -260,6 +286,7 @@ void draw_tiled(unsigned threads, int tile, const Program& program, const Prepar
                                                     provoking_slot, target, overflow);
             }
         }
+        finish_program(local, overflow);
     });
 }
 

@@ -416,6 +416,21 @@ void fill_triangle(const Program& program, const typename Program::triangle_stat
     }
 }
 
+/// Fills one snapped triangle with the program's own fill when it provides one (a type
+/// `Program::batched_fill` with `fill<Depth, Interp, HasDepth>(...)` taking fill_triangle's
+/// arguments, e.g. the SIMD fragment batches of simd_raster.hpp), else with fill_triangle.
+template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Overflow>
+void fill_with_program(const Program& program, const typename Program::triangle_state& state,
+                       const raster_context& ctx, const fixed_triangle& tri, const window_vertex* win,
+                       const typename Program::varying* const* vars,
+                       const render_target<typename Program::colour_type>& target, const Overflow& overflow) {
+    if constexpr (requires { typename Program::batched_fill; })
+        Program::batched_fill::template fill<Depth, Interp, HasDepth>(program, state, ctx, tri, win, vars, target,
+                                                                      overflow);
+    else
+        fill_triangle<Depth, Interp, HasDepth>(program, state, ctx, tri, win, vars, target, overflow);
+}
+
 /// All four components finite: v - v is 0 for finite v and NaN for +-Inf or NaN.
 inline bool finite4(const glm::vec4& p) noexcept {
     return ((p.x - p.x) + (p.y - p.y) + (p.z - p.z) + (p.w - p.w)) == 0.0f;
@@ -463,7 +478,7 @@ void raster_one(const Program& program, const raster_context& ctx, const clip_ve
         if (!survives_cull(ctx.cull, front)) return;
         const primitive<V> prim{{original[0], original[1], original[2]}, provoking_slot, front};
         const typename Program::triangle_state state = program.setup(prim);
-        fill_triangle<Depth, Interp, HasDepth>(program, state, ctx, tri, win, original, target, overflow);
+        fill_with_program<Depth, Interp, HasDepth>(program, state, ctx, tri, win, original, target, overflow);
         return;
     }
 
@@ -532,7 +547,8 @@ void raster_one(const Program& program, const raster_context& ctx, const clip_ve
         if (!keep[i]) continue;
         const window_vertex corners[3] = {win[0], win[i], win[i + 1]};
         const V* piece_vars[3] = {&poly[0].varying, &poly[i].varying, &poly[i + 1].varying};
-        fill_triangle<Depth, Interp, HasDepth>(program, state, ctx, pieces[i], corners, piece_vars, target, overflow);
+        fill_with_program<Depth, Interp, HasDepth>(program, state, ctx, pieces[i], corners, piece_vars, target,
+                                                   overflow);
     }
 }
 

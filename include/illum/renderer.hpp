@@ -56,7 +56,9 @@ inline bool finite_matrix(const glm::mat4& m) noexcept {
 /// interpolation (perspective_correct / screen_linear) and depth test. `renderer<>` is a
 /// Gouraud, Blinn-Phong, one ambient + one directional light, clamping renderer of rgb_f.
 /// Exec (execution.hpp): sequential_execution (default, the reference) or tiled_execution
-/// (threads over screen tiles; images bit-identical to sequential).
+/// (threads over screen tiles; images bit-identical to sequential). Fragments (execution.hpp,
+/// simd_raster.hpp): scalar_fragments (default, the reference) or simd_fragments<B> (Phong
+/// fragments shaded a SIMD batch at a time).
 /// Example:
 ///   renderer<> r(std::tuple{ambient_light<rgb_f>{rgb_f::gray_level(0.2f)},
 ///                           directional_light<rgb_f>{{0, 0, 1}, rgb_f::gray_level(1)}});
@@ -65,8 +67,8 @@ inline bool finite_matrix(const glm::mat4& m) noexcept {
 template <Colour C = rgb_f, class Interp = gouraud_shading, class Model = blinn_phong,
           class Lights = std::tuple<ambient_light<C>, directional_light<C>>, class Overflow = clamp_overflow,
           class ViewerT = infinite_viewer, class Math = exact_math, class ScreenInterpolation = perspective_correct,
-          class Depth = depth_less, class Exec = sequential_execution>
-    requires ExecutionPolicy<Exec> && LightSet<Lights> && ReflectionModel<Model> && Viewer<ViewerT> && MathPolicy<Math> &&
+          class Depth = depth_less, class Exec = sequential_execution, class Fragments = scalar_fragments>
+    requires ExecutionPolicy<Exec> && FragmentPolicy<Fragments> && LightSet<Lights> && ReflectionModel<Model> && Viewer<ViewerT> && MathPolicy<Math> &&
              OverflowPolicy<Overflow, C> && Interpolation<ScreenInterpolation> && DepthTest<Depth> &&
              detail::interpolator_for_policies<Interp, C, Lights, Model, ViewerT, Math>
 class renderer {
@@ -137,10 +139,14 @@ public:
 
         const detail::raster_context ctx =
             detail::make_context(options_, target.colour.width(), target.colour.height());
-        interpolator_program<Interp, shader_type> program{&interpolator_, &shader, {0, 0, 1}};
+        using program_type = typename Fragments::template program<Interp, shader_type>;
+        program_type program{};
+        program.interpolator = &interpolator_;
+        program.shader = &shader;
+        program.face_normal = glm::vec3(0, 0, 1);
         const auto run = [&]<bool HasDepth>() {
             if constexpr (Exec::tiled) {
-                const auto prepare = [&](interpolator_program<Interp, shader_type>& p, std::size_t t) {
+                const auto prepare = [&](program_type& p, std::size_t t) {
                     const std::uint32_t i0 = m.indices[3 * t], i1 = m.indices[3 * t + 1], i2 = m.indices[3 * t + 2];
                     p.face_normal = safe_normalize(
                         glm::cross(eye_positions[i1] - eye_positions[i0], eye_positions[i2] - eye_positions[i0]),
@@ -161,6 +167,7 @@ public:
                                                                          vertices[i2], provoking_slot_v<Interp>,
                                                                          target, overflow_);
             }
+            detail::finish_program(program, overflow_);
         };
         if (target.depth.empty())
             run.template operator()<false>();

@@ -1,0 +1,88 @@
+// Issue 7 frames: illum's renderer on the peer's 1920x1080 sphere scenes (bench/peer.hpp) at 1 and
+// 2 threads (tiled_execution), scalar and SIMD fragments. Names pair with peer_bench's:
+// illum/1920x1080/<mesh>/<lights>/<gl mode>/t<threads>/<scalar|simd>  <->  peer/1920x1080/<mesh>/<lights>/<gl mode>
+// (gl_flat = flat_shading<> with the last vertex, gl_smooth = Gouraud, glsl_blinn_phong = Phong;
+// Blinn-Phong, infinite viewer, back faces culled, depth LESS, HDR kept, exact math, float).
+// A timed frame = clear colour and depth + renderer::draw; the first frame is not timed.
+#include "peer.hpp"
+
+#include <illum/execution.hpp>
+#include <illum/simd_raster.hpp>
+
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+namespace {
+
+const illum::mesh& sphere_mesh(const peer::tessellation& t) {
+    static const illum::mesh m20k = peer::uv_sphere(peer::tess_20k.stacks, peer::tess_20k.slices);
+    static const illum::mesh m200k = peer::uv_sphere(peer::tess_200k.stacks, peer::tess_200k.slices);
+    return t.stacks == peer::tess_200k.stacks ? m200k : m20k;
+}
+
+template <class Interp, class Fragments>
+void frame(benchmark::State& state, peer::tessellation t, peer::light_setup lights, unsigned threads) {
+    using C = illum::rgb_f;
+    constexpr int width = 1920, height = 1080;
+    peer::scene s;
+    s.lights = lights;
+    const illum::mesh& m = sphere_mesh(t);
+    using L = decltype(peer::illum_lights<float>(s));
+    illum::renderer<C, Interp, illum::blinn_phong, L, illum::keep_hdr, illum::infinite_viewer, illum::exact_math,
+                    illum::perspective_correct, illum::depth_less, illum::tiled_execution, Fragments>
+        r(peer::illum_lights<float>(s), {}, {}, {}, {}, {}, illum::tiled_execution{threads, 64});
+    r.options().view = {0, 0, width, height};
+    r.options().cull = illum::cull_mode::back;
+    illum::image<C> colour(width, height, C::zero());
+    illum::image<float> depth(width, height, 1.0f);
+    const illum::material<C> mat = s.material<float>();
+    const glm::mat4 model_view(s.model_view()), projection(s.projection(width, height));
+    const auto one = [&] {
+        colour.view().fill(C::zero());
+        depth.view().fill(1.0f);
+        r.draw({colour.view(), depth.view()}, m, mat, model_view, projection);
+    };
+    one();
+    for (auto _ : state) {
+        one();
+        benchmark::DoNotOptimize(colour.data());
+        benchmark::ClobberMemory();
+    }
+    state.counters["ms_per_frame"] =
+        benchmark::Counter(1e-3, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+    state.counters["triangles"] = double(m.triangle_count());
+    state.counters["threads"] = double(threads);
+}
+
+template <class Interp>
+void register_both(const char* mode, peer::tessellation t, peer::light_setup l) {
+    for (unsigned threads : {1u, 2u}) {
+        const std::string base = std::string("illum/1920x1080/") + t.name + "/" + peer::name(l) + "/" + mode + "/t" +
+                                 std::to_string(threads);
+        benchmark::RegisterBenchmark((base + "/scalar").c_str(), frame<Interp, illum::scalar_fragments>, t, l, threads)
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime();
+        benchmark::RegisterBenchmark((base + "/simd").c_str(), frame<Interp, illum::simd_fragments<>>, t, l, threads)
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime();
+    }
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    for (const auto& t : {peer::tess_20k, peer::tess_200k}) {
+        register_both<illum::phong_shading>("glsl_blinn_phong", t, peer::light_setup::mix8);
+        for (auto l : {peer::light_setup::dir1, peer::light_setup::mix8}) {
+            register_both<illum::gouraud_shading>("gl_smooth", t, l);
+            register_both<illum::flat_shading<>>("gl_flat", t, l);
+        }
+    }
+    benchmark::AddCustomContext("simd_lanes", std::to_string(illum::simd_fragments<>::lanes));
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}
