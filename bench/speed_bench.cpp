@@ -2,15 +2,21 @@
 // 2 threads (tiled_execution), scalar and SIMD fragments. Names pair with peer_bench's:
 // illum/1920x1080/<mesh>/<lights>/<gl mode>/t<threads>/<scalar|simd>  <->  peer/1920x1080/<mesh>/<lights>/<gl mode>
 // (gl_flat = flat_shading<> with the last vertex, gl_smooth = Gouraud, glsl_blinn_phong = Phong;
-// Blinn-Phong, infinite viewer, back faces culled, depth LESS, HDR kept, exact math, float).
-// A timed frame = clear colour and depth + renderer::draw; the first frame is not timed.
+// Blinn-Phong, infinite viewer, back faces culled, depth LESS, HDR kept, float), each with
+// exact_math (std::pow) and fast_pow_math (polynomial exp2/log2 pow, |error| <= 1e-6, as
+// llvmpipe's own pow is an approximation). simd_fragments only changes Phong (flat and Gouraud
+// fragments do no shading), so flat and Gouraud are registered once, as "scalar".
+// A timed frame = clear colour and depth (rows split over the same threads, as llvmpipe clears
+// in its threads) + renderer::draw; the first frame is not timed.
 #include "peer.hpp"
 
 #include <illum/execution.hpp>
+#include <illum/fast_math.hpp>
 #include <illum/simd_raster.hpp>
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <string>
 
 namespace {
@@ -21,7 +27,7 @@ const illum::mesh& sphere_mesh(const peer::tessellation& t) {
     return t.stacks == peer::tess_200k.stacks ? m200k : m20k;
 }
 
-template <class Interp, class Fragments>
+template <class Interp, class Fragments, class Math>
 void frame(benchmark::State& state, peer::tessellation t, peer::light_setup lights, unsigned threads) {
     using C = illum::rgb_f;
     constexpr int width = 1920, height = 1080;
@@ -29,9 +35,9 @@ void frame(benchmark::State& state, peer::tessellation t, peer::light_setup ligh
     s.lights = lights;
     const illum::mesh& m = sphere_mesh(t);
     using L = decltype(peer::illum_lights<float>(s));
-    illum::renderer<C, Interp, illum::blinn_phong, L, illum::keep_hdr, illum::infinite_viewer, illum::exact_math,
+    illum::renderer<C, Interp, illum::blinn_phong, L, illum::keep_hdr, illum::infinite_viewer, Math,
                     illum::perspective_correct, illum::depth_less, illum::tiled_execution, Fragments>
-        r(peer::illum_lights<float>(s), {}, {}, {}, {}, {}, illum::tiled_execution{threads, 64});
+        r(peer::illum_lights<float>(s), {}, {}, peer::make_math<Math>(s), {}, {}, illum::tiled_execution{threads, 64});
     r.options().view = {0, 0, width, height};
     r.options().cull = illum::cull_mode::back;
     illum::image<C> colour(width, height, C::zero());
@@ -39,8 +45,10 @@ void frame(benchmark::State& state, peer::tessellation t, peer::light_setup ligh
     const illum::material<C> mat = s.material<float>();
     const glm::mat4 model_view(s.model_view()), projection(s.projection(width, height));
     const auto one = [&] {
-        colour.view().fill(C::zero());
-        depth.view().fill(1.0f);
+        illum::detail::parallel_for(threads, std::size_t(height), [&](std::size_t y) {
+            std::fill_n(colour.view().row(int(y)), width, C::zero());
+            std::fill_n(depth.view().row(int(y)), width, 1.0f);
+        });
         r.draw({colour.view(), depth.view()}, m, mat, model_view, projection);
     };
     one();
@@ -55,15 +63,12 @@ void frame(benchmark::State& state, peer::tessellation t, peer::light_setup ligh
     state.counters["threads"] = double(threads);
 }
 
-template <class Interp>
-void register_both(const char* mode, peer::tessellation t, peer::light_setup l) {
+template <class Interp, class Fragments, class Math>
+void register_one(const char* mode, peer::tessellation t, peer::light_setup l, const char* variant) {
     for (unsigned threads : {1u, 2u}) {
-        const std::string base = std::string("illum/1920x1080/") + t.name + "/" + peer::name(l) + "/" + mode + "/t" +
-                                 std::to_string(threads);
-        benchmark::RegisterBenchmark((base + "/scalar").c_str(), frame<Interp, illum::scalar_fragments>, t, l, threads)
-            ->Unit(benchmark::kMillisecond)
-            ->UseRealTime();
-        benchmark::RegisterBenchmark((base + "/simd").c_str(), frame<Interp, illum::simd_fragments<>>, t, l, threads)
+        const std::string name = std::string("illum/1920x1080/") + t.name + "/" + peer::name(l) + "/" + mode + "/t" +
+                                 std::to_string(threads) + "/" + variant;
+        benchmark::RegisterBenchmark(name.c_str(), frame<Interp, Fragments, Math>, t, l, threads)
             ->Unit(benchmark::kMillisecond)
             ->UseRealTime();
     }
@@ -73,10 +78,18 @@ void register_both(const char* mode, peer::tessellation t, peer::light_setup l) 
 
 int main(int argc, char** argv) {
     for (const auto& t : {peer::tess_20k, peer::tess_200k}) {
-        register_both<illum::phong_shading>("glsl_blinn_phong", t, peer::light_setup::mix8);
-        for (auto l : {peer::light_setup::dir1, peer::light_setup::mix8}) {
-            register_both<illum::gouraud_shading>("gl_smooth", t, l);
-            register_both<illum::flat_shading<>>("gl_flat", t, l);
+        using illum::exact_math, illum::fast_pow_math, illum::scalar_fragments;
+        using simd = illum::simd_fragments<>;
+        const auto mix8 = peer::light_setup::mix8;
+        register_one<illum::phong_shading, scalar_fragments, exact_math>("glsl_blinn_phong", t, mix8, "scalar_exact");
+        register_one<illum::phong_shading, simd, exact_math>("glsl_blinn_phong", t, mix8, "simd_exact");
+        register_one<illum::phong_shading, scalar_fragments, fast_pow_math>("glsl_blinn_phong", t, mix8, "scalar_fast_pow");
+        register_one<illum::phong_shading, simd, fast_pow_math>("glsl_blinn_phong", t, mix8, "simd_fast_pow");
+        for (auto l : {peer::light_setup::dir1, mix8}) {
+            register_one<illum::gouraud_shading, scalar_fragments, exact_math>("gl_smooth", t, l, "scalar_exact");
+            register_one<illum::gouraud_shading, scalar_fragments, fast_pow_math>("gl_smooth", t, l, "scalar_fast_pow");
+            register_one<illum::flat_shading<>, scalar_fragments, exact_math>("gl_flat", t, l, "scalar_exact");
+            register_one<illum::flat_shading<>, scalar_fragments, fast_pow_math>("gl_flat", t, l, "scalar_fast_pow");
         }
     }
     benchmark::AddCustomContext("simd_lanes", std::to_string(illum::simd_fragments<>::lanes));
