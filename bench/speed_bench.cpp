@@ -7,7 +7,8 @@
 // llvmpipe's own pow is an approximation). simd_fragments only changes Phong (flat and Gouraud
 // fragments do no shading), so flat and Gouraud are registered once, as "scalar".
 // A timed frame = clear colour and depth (rows split over the same threads, as llvmpipe clears
-// in its threads) + renderer::draw; the first frame is not timed.
+// in its threads) + renderer::draw; the first frame is not timed. glibc's heap trimming is off
+// (mallopt, as peer_bench does for llvmpipe).
 #include "peer.hpp"
 
 #include <illum/execution.hpp>
@@ -15,6 +16,7 @@
 #include <illum/simd_raster.hpp>
 
 #include <benchmark/benchmark.h>
+#include <malloc.h>
 
 #include <algorithm>
 #include <string>
@@ -74,9 +76,30 @@ void register_one(const char* mode, peer::tessellation t, peer::light_setup l, c
     }
 }
 
+/// The frame's clear alone (rgb_f colour + float depth, 12 + 4 bytes a pixel), to pair with
+/// peer_bench's clear_only (glClear + glFinish's copy of 8-bit RGBA).
+void clear_only(benchmark::State& state, unsigned threads) {
+    using C = illum::rgb_f;
+    constexpr int width = 1920, height = 1080;
+    illum::image<C> colour(width, height, C::zero());
+    illum::image<float> depth(width, height, 1.0f);
+    for (auto _ : state) {
+        illum::detail::parallel_for(threads, std::size_t(height), [&](std::size_t y) {
+            std::fill_n(colour.view().row(int(y)), width, C::zero());
+            std::fill_n(depth.view().row(int(y)), width, 1.0f);
+        });
+        benchmark::DoNotOptimize(colour.data());
+        benchmark::ClobberMemory();
+    }
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
+    // the same glibc settings peer_bench makes for llvmpipe: freed per-frame buffers (the
+    // renderer's vertex and bin arrays) stay in the process instead of mmap/munmap each frame
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
     for (const auto& t : {peer::tess_20k, peer::tess_200k}) {
         using illum::exact_math, illum::fast_pow_math, illum::scalar_fragments;
         using simd = illum::simd_fragments<>;
@@ -92,6 +115,11 @@ int main(int argc, char** argv) {
             register_one<illum::flat_shading<>, scalar_fragments, fast_pow_math>("gl_flat", t, l, "scalar_fast_pow");
         }
     }
+    for (unsigned threads : {1u, 2u})
+        benchmark::RegisterBenchmark(("illum/1920x1080/clear_only/t" + std::to_string(threads)).c_str(), clear_only,
+                                     threads)
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime();
     benchmark::AddCustomContext("simd_lanes", std::to_string(illum::simd_fragments<>::lanes));
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
