@@ -8,7 +8,8 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # GCC 12 leaves scalar_traits<simd>::select and safe_normalize<batch_vec3> out of line at the
   # default limits (a call per select, batches passed through memory): raise them here.
   target_compile_options(speed_bench PRIVATE --param=max-inline-insns-single=2000 --param=max-inline-insns-auto=400
-                                             --param=inline-unit-growth=1000 --param=large-function-growth=1000)
+                                             --param=inline-unit-growth=1000 --param=large-function-growth=1000
+                                             --param=early-inlining-insns=200 --param=max-inline-insns-small=200)
 endif()
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # GCC 12 warns inside its own avx512fintrin.h (_mm512_undefined_ps) when inlining sqrt.
