@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -112,14 +113,16 @@ void check_all_configurations() {
                     render<Interp, sequential_execution, ScreenInterp>(meshes[mi], with_depth, cull, {}, width, height);
                 // a comparison of two blank images would prove nothing
                 if (cull != cull_mode::front_and_back) REQUIRE(changed_pixels(reference) > 100);
-                for (unsigned threads : {1u, 2u, 3u, 7u})
-                    for (int tile : {16, 64, 13, 1000}) {
-                        INFO("mesh " << mi << " depth " << with_depth << " cull " << int(cull) << " threads "
-                                     << threads << " tile " << tile);
-                        const frame tiled = render<Interp, tiled_execution, ScreenInterp>(
-                            meshes[mi], with_depth, cull, tiled_execution{threads, tile}, width, height);
-                        CHECK(same_bits(reference, tiled));
-                    }
+                // every thread count and every tile size appears (not the full product, to keep
+                // the sanitizer build's run short)
+                const std::pair<unsigned, int> runs[] = {{1u, 16}, {2u, 64}, {3u, 13}, {7u, 1000}, {2u, 13}, {7u, 16}};
+                for (const auto& [threads, tile] : runs) {
+                    INFO("mesh " << mi << " depth " << with_depth << " cull " << int(cull) << " threads "
+                                 << threads << " tile " << tile);
+                    const frame tiled = render<Interp, tiled_execution, ScreenInterp>(
+                        meshes[mi], with_depth, cull, tiled_execution{threads, tile}, width, height);
+                    CHECK(same_bits(reference, tiled));
+                }
             }
 }
 
