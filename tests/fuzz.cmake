@@ -7,8 +7,13 @@ if(ILLUM_BUILD_FUZZERS)
   else()
     set(ILLUM_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined,float-divide-by-zero -fno-sanitize-recover=all
         -fno-omit-frame-pointer -g)
-    # illum_add_fuzzer(<name>): tests/fuzz/<name>.cpp, corpus tests/fuzz/corpus/<short>/, ctest fuzz:<short>
+    # illum_add_fuzzer(<name> <short> [<seconds>]): tests/fuzz/<name>.cpp, corpus tests/fuzz/corpus/<short>/,
+    # ctest fuzz:<short> running for <seconds> (default 60).
     function(illum_add_fuzzer name short)
+      set(seconds 60)
+      if(ARGC GREATER 2)
+        set(seconds ${ARGV2})
+      endif()
       add_executable(${name} fuzz/${name}.cpp)
       target_link_libraries(${name} PRIVATE illum::illum)
       target_compile_options(${name} PRIVATE -Wall -Wextra -Wpedantic -Wshadow ${ILLUM_FUZZ_FLAGS})
@@ -17,11 +22,13 @@ if(ILLUM_BUILD_FUZZERS)
       set(work ${CMAKE_CURRENT_BINARY_DIR}/fuzz/${short})
       file(MAKE_DIRECTORY ${work}/corpus ${work}/artifacts)
       add_test(NAME fuzz:${short}
-        COMMAND ${name} -max_total_time=60 -rss_limit_mb=2048 -artifact_prefix=${work}/artifacts/
+        COMMAND ${name} -max_total_time=${seconds} -rss_limit_mb=2048 -artifact_prefix=${work}/artifacts/
                 ${work}/corpus ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${short})
       set_tests_properties(fuzz:${short} PROPERTIES LABELS fuzz TIMEOUT 300
         ENVIRONMENT "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1")
     endfunction()
     illum_add_fuzzer(fuzz_shading shading)
+    illum_add_fuzzer(fuzz_raster raster 30)
+    illum_add_fuzzer(fuzz_gl gl 30)
   endif()
 endif()

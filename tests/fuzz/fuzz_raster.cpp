@@ -1,0 +1,275 @@
+// libFuzzer target: byte-decoded meshes, matrices, materials, lights, options and target sizes drawn by illum::renderer (float and double, every interpolator and overflow policy, sequential and tiled), aborting on a guard-pixel write, a NaN/Inf or out-of-range pixel, or a tiled image that differs from the sequential one.
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <span>
+#include <tuple>
+#include <vector>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/mat4x4.hpp>
+
+#include <illum/execution.hpp>
+#include <illum/interpolate.hpp>
+#include <illum/mesh.hpp>
+#include <illum/overflow.hpp>
+#include <illum/raster.hpp>
+#include <illum/reflection.hpp>
+#include <illum/renderer.hpp>
+
+#include "scene_from_bytes.hpp"
+
+namespace {
+
+using namespace illum;
+
+/// Byte-decoded draw parameters independent of the colour type.
+struct draw_input {
+    int width = 0, height = 0, guard = 1;
+    bool depth = false;
+    raster_options options{};
+    mesh geometry;
+    glm::mat4 model_view{1.f}, projection{1.f};
+    int tile = 8;
+};
+
+glm::mat4 read_matrix(fuzz::byte_source& in, bool projection) {
+    switch (in.byte() % 4u) {
+    case 0: { // any 16 numbers
+        glm::mat4 m;
+        for (int c = 0; c < 4; ++c)
+            for (int r = 0; r < 4; ++r) m[c][r] = in.number();
+        return m;
+    }
+    case 1: {
+        if (projection) {
+            const float fovy = in.number(), aspect = in.number(), n = in.number(), f = in.number();
+            // glm divides by aspect * tan(fovy / 2) and by f - n: zero divisors are the harness's
+            // problem (a float division by zero), not the library's, so those inputs stay identity.
+            // glm also asserts |aspect - epsilon| > 0 (false for NaN); raw matrices cover NaN.
+            if (!(std::abs(aspect - std::numeric_limits<float>::epsilon()) > 0) || aspect * std::tan(fovy / 2) == 0 ||
+                f - n == 0)
+                return glm::mat4(1.f);
+            return glm::perspective(fovy, aspect, n, f);
+        }
+        const glm::vec3 t = in.vector(), axis = in.vector(), s = in.vector();
+        const float angle = in.number();
+        glm::mat4 m = glm::translate(glm::mat4(1.f), t);
+        if (glm::dot(axis, axis) > 0) m = glm::rotate(m, angle, axis); // glm::normalize divides by |axis|
+        return glm::scale(m, s);
+    }
+    case 2: {
+        if (projection) {
+            const float l = in.number(), r = in.number(), b = in.number(), t = in.number(), n = in.number(),
+                        f = in.number();
+            if (r - l == 0 || t - b == 0 || f - n == 0) return glm::mat4(1.f); // glm divides by these
+            return glm::ortho(l, r, b, t, n, f);
+        }
+        return glm::translate(glm::mat4(1.f), glm::vec3(0, 0, -3.f));
+    }
+    default:
+        if (projection) return glm::perspective(0.9f, 1.f, 0.5f, 10.f);
+        return glm::mat4(1.f);
+    }
+}
+
+draw_input read_draw(fuzz::byte_source& in) {
+    draw_input d;
+    const std::uint8_t size_mode = in.byte();
+    switch (size_mode % 4u) {
+    case 0: d.width = d.height = 0; break;
+    case 1: d.width = d.height = 1; break;
+    default: d.width = in.byte() % 65; d.height = in.byte() % 65; break;
+    }
+    d.guard = 1 + (size_mode >> 2) % 3;
+    d.depth = (size_mode & 0x20u) != 0;
+    d.tile = 1 + in.byte() % 64;
+
+    raster_options& o = d.options;
+    const std::uint8_t view_mode = in.byte();
+    if (view_mode % 3u == 0) {
+        o.view = {0, 0, d.width, d.height};
+    } else if (view_mode % 3u == 1) {
+        o.view.x = static_cast<std::int8_t>(in.byte());
+        o.view.y = static_cast<std::int8_t>(in.byte());
+        o.view.width = in.byte();
+        o.view.height = in.byte();
+    } else {
+        o.view.x = in.raw<int>();
+        o.view.y = in.raw<int>();
+        o.view.width = in.raw<int>();
+        o.view.height = in.raw<int>();
+    }
+    if (view_mode & 0x10u) {
+        o.view.depth_near = in.number();
+        o.view.depth_far = in.number();
+    }
+    const std::uint8_t flags = in.byte();
+    o.cull = static_cast<cull_mode>(flags % 4u);
+    o.front_face = (flags & 4u) ? winding::cw : winding::ccw;
+    o.rule = (flags & 8u) ? edge_rule::bottom_left : edge_rule::top_left;
+    o.subpixel_bits = (flags & 0x10u) ? int(in.byte() % 10u) : 8;
+
+    mesh& m = d.geometry;
+    const std::uint8_t counts = in.byte();
+    const std::size_t vertices = counts % 17u;
+    const bool normals = (counts & 0x20u) == 0;
+    const bool ragged = (counts & 0x40u) != 0 && (counts & 0x80u) != 0;
+    for (std::size_t i = 0; i < vertices; ++i) m.positions.push_back(in.vector());
+    if (normals)
+        for (std::size_t i = 0; i < vertices; ++i) m.normals.push_back(in.vector());
+    const std::size_t index_count = 3 * (in.byte() % 17u) + (ragged ? 1 : 0);
+    for (std::size_t i = 0; i < index_count; ++i) m.indices.push_back(in.byte() % std::uint32_t(vertices + 2));
+
+    d.model_view = read_matrix(in, false);
+    d.projection = read_matrix(in, true);
+    return d;
+}
+
+/// A colour and a depth buffer of (w + 2g) x (h + 2g) with the target a strided view inside
+/// it; everything outside the view holds a sentinel.
+template <Colour C>
+struct guarded_target {
+    int width, height, guard, stride;
+    std::vector<C> colour;
+    std::vector<float> depth;
+    bool has_depth;
+
+    static C sentinel() noexcept { return C::gray_level(typename C::value_type(-7.25)); }
+    static constexpr float depth_sentinel = -3.5f;
+
+    guarded_target(const draw_input& d)
+        : width(d.width), height(d.height), guard(d.guard), stride(d.width + 2 * d.guard),
+          colour(std::size_t(stride) * std::size_t(d.height + 2 * d.guard), sentinel()),
+          depth(colour.size(), depth_sentinel), has_depth(d.depth) {
+        for (int y = 0; y < height; ++y)
+            for (int x = 0; x < width; ++x) {
+                colour[index(x, y)] = C::zero();
+                depth[index(x, y)] = 1.f;
+            }
+    }
+    std::size_t index(int x, int y) const noexcept { return std::size_t(y + guard) * std::size_t(stride) + std::size_t(x + guard); }
+    bool inside(std::size_t i) const noexcept {
+        const int x = int(i % std::size_t(stride)) - guard, y = int(i / std::size_t(stride)) - guard;
+        return x >= 0 && x < width && y >= 0 && y < height;
+    }
+    render_target<C> target() noexcept {
+        C* c = colour.data() + index(0, 0);
+        float* z = depth.data() + index(0, 0);
+        return {image_view<C>(width > 0 && height > 0 ? c : nullptr, width, height, stride),
+                has_depth ? image_view<float>(width > 0 && height > 0 ? z : nullptr, width, height, stride)
+                          : image_view<float>()};
+    }
+};
+
+enum class range_rule { clamp01, hdr, peak01 };
+
+template <Colour C>
+void check_target(const guarded_target<C>& t, range_rule rule, const char* where) {
+    using T = typename C::value_type;
+    const C s = guarded_target<C>::sentinel();
+    for (std::size_t i = 0; i < t.colour.size(); ++i) {
+        const C& c = t.colour[i];
+        if (!t.inside(i)) {
+            if (std::memcmp(&c, &s, sizeof(C)) != 0) fuzz::violation("guard colour pixel written", where, i, double(c[0]), 0);
+            if (t.depth[i] != guarded_target<C>::depth_sentinel)
+                fuzz::violation("guard depth pixel written", where, i, double(t.depth[i]), 0);
+            continue;
+        }
+        if (!(t.depth[i] >= 0.f && t.depth[i] <= 1.f)) fuzz::violation("depth outside [0,1]", where, i, double(t.depth[i]), 1);
+        for (std::size_t k = 0; k < C::channels; ++k) {
+            const T v = c[k];
+            if (std::isnan(v)) fuzz::violation("NaN pixel", where, i, double(v), 0);
+            switch (rule) {
+            case range_rule::clamp01:
+            case range_rule::peak01:
+                if (!(v >= T(0) && v <= T(1))) fuzz::violation("pixel outside [0,1]", where, i, double(v), 1);
+                break;
+            case range_rule::hdr:
+                // keep_hdr passes the equation through: >= 0, Inf only when the bound overflows.
+                if (!(v >= T(0))) fuzz::violation("negative HDR pixel", where, i, double(v), 0);
+                break;
+            }
+        }
+    }
+}
+
+template <class Lights, class Interp, class Overflow, class Exec, Colour C>
+bool draw_once(const Lights& lights, const draw_input& d, const material<C>& mat, Exec exec,
+               guarded_target<C>& t) {
+    renderer<C, Interp, blinn_phong, Lights, Overflow, infinite_viewer, exact_math, perspective_correct, depth_less,
+             Exec>
+        r(lights, blinn_phong{}, infinite_viewer{}, exact_math{}, Overflow{}, Interp{}, exec);
+    r.options() = d.options;
+    try {
+        r.draw(t.target(), d.geometry, mat, d.model_view, d.projection);
+    } catch (const invalid_parameter&) {
+        return false; // rejected before any pixel was written (checked by the guards + compare)
+    }
+    r.resolve(t.target());
+    return true;
+}
+
+template <Colour C, class Interp, class Overflow>
+void render(const fuzz::fuzz_scene<C>& scene, const draw_input& d, range_rule rule, const char* where) {
+    const auto lights = std::tuple{std::span(scene.ambient_lights), std::span(scene.directional_lights),
+                                   std::span(scene.point_lights), std::span(scene.spot_lights)};
+    using lights_type = std::remove_const_t<decltype(lights)>;
+    guarded_target<C> sequential(d);
+    const bool drawn = draw_once<lights_type, Interp, Overflow>(lights, d, scene.surface, sequential_execution{}, sequential);
+    check_target(sequential, rule, where);
+    if (!drawn) {
+        // A rejected draw leaves the target untouched.
+        const guarded_target<C> fresh(d);
+        if (std::memcmp(fresh.colour.data(), sequential.colour.data(), fresh.colour.size() * sizeof(C)) != 0)
+            fuzz::violation("rejected draw wrote pixels", where, 0, 0, 0);
+        return;
+    }
+    guarded_target<C> tiled(d);
+    const bool tiled_drawn =
+        draw_once<lights_type, Interp, Overflow>(lights, d, scene.surface, tiled_execution{2, d.tile}, tiled);
+    if (!tiled_drawn) fuzz::violation("tiled draw rejected what sequential accepted", where, 0, 0, 0);
+    for (std::size_t i = 0; i < sequential.colour.size(); ++i) {
+        if (std::memcmp(&sequential.colour[i], &tiled.colour[i], sizeof(C)) != 0)
+            fuzz::violation("tiled colour differs from sequential", where, i, double(tiled.colour[i][0]),
+                            double(sequential.colour[i][0]));
+        if (std::memcmp(&sequential.depth[i], &tiled.depth[i], sizeof(float)) != 0)
+            fuzz::violation("tiled depth differs from sequential", where, i, double(tiled.depth[i]),
+                            double(sequential.depth[i]));
+    }
+}
+
+template <Colour C, class Interp>
+void by_overflow(const fuzz::fuzz_scene<C>& scene, const draw_input& d, unsigned policy, const char* where) {
+    switch (policy % 3u) {
+    case 0: render<C, Interp, clamp_overflow>(scene, d, range_rule::clamp01, where); break;
+    case 1: render<C, Interp, keep_hdr>(scene, d, range_rule::hdr, where); break;
+    default: render<C, Interp, divide_by_peak>(scene, d, range_rule::peak01, where); break;
+    }
+}
+
+template <Colour C>
+void run(fuzz::byte_source& in, std::uint8_t config) {
+    const fuzz::fuzz_scene<C> scene = fuzz::scene_from_bytes<C>(in);
+    const draw_input d = read_draw(in);
+    const unsigned policy = (config >> 3) & 3u;
+    switch ((config >> 1) & 3u) {
+    case 0: by_overflow<C, flat_shading<>>(scene, d, policy, "flat"); break;
+    case 1: by_overflow<C, phong_shading>(scene, d, policy, "phong"); break;
+    default: by_overflow<C, gouraud_shading>(scene, d, policy, "gouraud"); break;
+    }
+}
+
+} // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    if (size == 0) return 0;
+    fuzz::byte_source in(data + 1, size - 1);
+    if (data[0] & 1u)
+        run<rgb<double>>(in, data[0]);
+    else
+        run<rgb_f>(in, data[0]);
+    return 0;
+}
