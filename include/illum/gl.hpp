@@ -259,6 +259,14 @@ inline bool gl_finite4(const float* v, int n) noexcept {
 template <class T>
 constexpr T gl_clamp_min(T v, T lo) noexcept { return v < lo ? lo : v; }
 
+/// Inverse of the modelview's upper 3x3 for normals; a singular matrix (determinant exactly 0,
+/// e.g. after glScalef(0, 1, 1)) has none, and like Mesa (which falls back to the identity
+/// when inversion fails) the identity is used instead of dividing by zero.
+inline glm::mat3 gl_inverse_or_identity(const glm::mat3& m) noexcept {
+    if (glm::determinant(m) == 0.f) return glm::mat3(1.f);
+    return glm::inverse(m);
+}
+
 } // namespace illum::detail
 
 namespace illum::gl {
@@ -1033,11 +1041,11 @@ private:
         const std::size_t n = verts.size();
         const glm::mat4& mv = modelview_.back();
         const glm::mat4 mvp = projection_.back() * mv;
-        const glm::mat3 normal_matrix = glm::transpose(glm::inverse(glm::mat3(mv)));
+        const glm::mat3 normal_matrix = glm::transpose(detail::gl_inverse_or_identity(glm::mat3(mv)));
         float rescale = 1.f;
         if (rescale_normal_ && !normalize_) {
             // f = 1 / sqrt(m31^2 + m32^2 + m33^2), the third row of the inverse of the upper 3x3
-            const glm::mat3 inv = glm::inverse(glm::mat3(mv));
+            const glm::mat3 inv = detail::gl_inverse_or_identity(glm::mat3(mv));
             const float len2 = inv[0][2] * inv[0][2] + inv[1][2] * inv[1][2] + inv[2][2] * inv[2][2];
             rescale = len2 > 0.f ? 1.f / std::sqrt(len2) : 1.f;
         }
