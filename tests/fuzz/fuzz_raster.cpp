@@ -49,8 +49,9 @@ glm::mat4 read_matrix(fuzz::byte_source& in, bool projection) {
             // glm divides by aspect * tan(fovy / 2) and by f - n: zero divisors are the harness's
             // problem (a float division by zero), not the library's, so those inputs stay identity.
             // glm also asserts |aspect - epsilon| > 0 (false for NaN); raw matrices cover NaN.
-            if (!(std::abs(aspect - std::numeric_limits<float>::epsilon()) > 0) || aspect * std::tan(fovy / 2) == 0 ||
-                f - n == 0)
+            const float tan_half = std::tan(fovy / 2);
+            if (!(std::abs(aspect - std::numeric_limits<float>::epsilon()) > 0) || tan_half == 0 ||
+                aspect * tan_half == 0 || f - n == 0)
                 return glm::mat4(1.f);
             return glm::perspective(fovy, aspect, n, f);
         }
