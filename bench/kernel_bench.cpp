@@ -218,12 +218,12 @@ void bm_lambert_by_hand(benchmark::State& state) {
     const std::array<bound, 8> b = [&] {
         std::array<bound, 8> r{};
         std::size_t k = 0;
-        std::apply([&](const auto&... l) { ((r[k++] = bound{l.direction(), l.diffuse * m.diffuse()}), ...); }, lights);
+        std::apply([&](const auto&... l) { ((r[k++] = bound{l.direction(), l.diffuse() * m.diffuse()}), ...); }, lights);
         return r;
     }();
     const rgb_f ambient = [&] {
         rgb_f a = m.emission();
-        std::apply([&](const auto&... l) { ((a += l.ambient * m.ambient()), ...); }, lights);
+        std::apply([&](const auto&... l) { ((a += l.ambient() * m.ambient()), ...); }, lights);
         return a;
     }();
     // structure of arrays of the light data, accumulators in locals

@@ -60,7 +60,7 @@ TEST_CASE("attenuation: invalid coefficients throw naming them", "[light][attenu
 TEMPLATE_TEST_CASE("ambient_light: I_a, validated", "[light][errors]", float, double) {
     using C = rgb<TestType>;
     const ambient_light<C> a{C::gray_level(TestType(0.4))};
-    CHECK(a.ambient[2] == TestType(0.4));
+    CHECK(a.ambient()[2] == TestType(0.4));
     STATIC_REQUIRE_FALSE(ambient_light<C>::directional);
     require_invalid([] { ambient_light<C>{C{{1, -1, 1}}}; }, {"ambient_light", "intensity"});
     require_invalid([] { ambient_light<C>{C{{1, std::numeric_limits<TestType>::quiet_NaN(), 1}}}; }, {"ambient_light"});
@@ -73,9 +73,9 @@ TEMPLATE_TEST_CASE("directional_light: unit L toward the light, factor 1", "[lig
     CHECK(l.direction().y == Approx(0.6f));
     CHECK(l.direction().z == Approx(0.8f));
     // single-intensity form: I_p for diffuse and specular, no ambient part
-    CHECK(l.ambient == C::zero());
-    CHECK(l.diffuse == C::gray_level(T(0.7)));
-    CHECK(l.specular == C::gray_level(T(0.7)));
+    CHECK(l.ambient() == C::zero());
+    CHECK(l.diffuse() == C::gray_level(T(0.7)));
+    CHECK(l.specular() == C::gray_level(T(0.7)));
     const auto inc = l.incident(glm::vec<3, T>(5, -7, 100));
     CHECK(double(inc.light_vector.y) == Approx(0.6).epsilon(1e-6));
     CHECK(double(inc.light_vector.z) == Approx(0.8).epsilon(1e-6));

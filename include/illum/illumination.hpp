@@ -115,10 +115,10 @@ bound_light<L, C> bind_light(const L& l, const material<C>& m) {
     static_assert(std::is_same_v<typename L::colour_type, C>,
                   "a light's colour type must match the material's colour type");
     if constexpr (L::directional)
-        return {l, finite_product(l.ambient, m.ambient()), finite_product(l.diffuse, m.diffuse()),
-                finite_product(l.specular, m.specular())};
+        return {l, finite_product(l.ambient(), m.ambient()), finite_product(l.diffuse(), m.diffuse()),
+                finite_product(l.specular(), m.specular())};
     else
-        return {l, finite_product(l.ambient, m.ambient()), C::zero(), C::zero()};
+        return {l, finite_product(l.ambient(), m.ambient()), C::zero(), C::zero()};
 }
 
 template <class C, class E>

@@ -82,10 +82,14 @@ struct ambient_light {
     using colour_type = C;
     static constexpr bool directional = false;
 
-    C ambient = C::gray_level(0);
-
     constexpr ambient_light() = default;
-    constexpr explicit ambient_light(const C& i_a) : ambient(i_a) { detail::check_intensity(i_a, "ambient_light"); }
+    constexpr explicit ambient_light(const C& i_a) : ambient_(i_a) { detail::check_intensity(i_a, "ambient_light"); }
+
+    /// I_a (validated at construction: finite, >= 0).
+    constexpr const C& ambient() const noexcept { return ambient_; }
+
+private:
+    C ambient_ = C::gray_level(0);
 };
 
 /// Light at infinity: L is the same unit vector everywhere, att = spot = 1.
@@ -96,10 +100,13 @@ struct directional_light {
     static constexpr bool directional = true;
     static constexpr bool at_infinity = true;
 
-    C ambient = C::gray_level(0), diffuse = C::gray_level(0), specular = C::gray_level(0);
+    /// I_a, I_d, I_s (validated at construction: finite, >= 0).
+    constexpr const C& ambient() const noexcept { return ambient_; }
+    constexpr const C& diffuse() const noexcept { return diffuse_; }
+    constexpr const C& specular() const noexcept { return specular_; }
 
     constexpr directional_light(const glm::vec3& toward_light, const C& i_a, const C& i_d, const C& i_s)
-        : ambient(i_a), diffuse(i_d), specular(i_s) {
+        : ambient_(i_a), diffuse_(i_d), specular_(i_s) {
         detail::check_point(toward_light, "directional_light", "direction must be finite");
         detail::require(glm::dot(glm::dvec3(toward_light), glm::dvec3(toward_light)) > 0, "directional_light",
                         "direction must have non-zero length");
@@ -120,6 +127,7 @@ struct directional_light {
     }
 
 private:
+    C ambient_ = C::gray_level(0), diffuse_ = C::gray_level(0), specular_ = C::gray_level(0);
     glm::vec3 direction_{0, 0, 1};
 };
 
@@ -129,11 +137,14 @@ struct point_light {
     using colour_type = C;
     static constexpr bool directional = true;
 
-    C ambient = C::gray_level(0), diffuse = C::gray_level(0), specular = C::gray_level(0);
+    /// I_a, I_d, I_s (validated at construction: finite, >= 0).
+    constexpr const C& ambient() const noexcept { return ambient_; }
+    constexpr const C& diffuse() const noexcept { return diffuse_; }
+    constexpr const C& specular() const noexcept { return specular_; }
 
     constexpr point_light(const glm::vec3& position, const C& i_a, const C& i_d, const C& i_s,
                           attenuation att = {})
-        : ambient(i_a), diffuse(i_d), specular(i_s), position_(position), att_(att) {
+        : ambient_(i_a), diffuse_(i_d), specular_(i_s), position_(position), att_(att) {
         detail::check_point(position, "point_light", "position must be finite");
         detail::intensities<C>{i_a, i_d, i_s}.check("point_light");
     }
@@ -156,6 +167,7 @@ struct point_light {
     }
 
 private:
+    C ambient_ = C::gray_level(0), diffuse_ = C::gray_level(0), specular_ = C::gray_level(0);
     glm::vec3 position_;
     attenuation att_;
 };
@@ -170,11 +182,14 @@ struct spot_light {
     using colour_type = C;
     static constexpr bool directional = true;
 
-    C ambient = C::gray_level(0), diffuse = C::gray_level(0), specular = C::gray_level(0);
+    /// I_a, I_d, I_s (validated at construction: finite, >= 0).
+    constexpr const C& ambient() const noexcept { return ambient_; }
+    constexpr const C& diffuse() const noexcept { return diffuse_; }
+    constexpr const C& specular() const noexcept { return specular_; }
 
     constexpr spot_light(const glm::vec3& position, const glm::vec3& direction, float cutoff_degrees,
                          float exponent, const C& i_a, const C& i_d, const C& i_s, attenuation att = {})
-        : ambient(i_a), diffuse(i_d), specular(i_s), position_(position), att_(att) {
+        : ambient_(i_a), diffuse_(i_d), specular_(i_s), position_(position), att_(att) {
         detail::check_point(position, "spot_light", "position must be finite");
         detail::check_point(direction, "spot_light", "direction must be finite");
         detail::require(glm::dot(glm::dvec3(direction), glm::dvec3(direction)) > 0, "spot_light",
@@ -222,6 +237,7 @@ struct spot_light {
     }
 
 private:
+    C ambient_ = C::gray_level(0), diffuse_ = C::gray_level(0), specular_ = C::gray_level(0);
     glm::vec3 position_;
     glm::vec3 direction_{0, 0, -1};
     float cutoff_ = 180, exponent_ = 0, cos_cutoff_ = -2, effective_exponent_ = 0;
@@ -241,15 +257,15 @@ template <class L>
 concept LightBase = requires(const L& l) {
     typename L::colour_type;
     { L::directional } -> std::convertible_to<bool>;
-    { l.ambient } -> std::convertible_to<typename L::colour_type>;
+    { l.ambient() } -> std::convertible_to<typename L::colour_type>;
 };
 
 /// A directional contribution additionally needs diffuse and specular intensities and the
 /// incidence (L, att * spot) at a point.
 template <class L, class S>
 concept DirectionalLightFor = LightBase<L> && requires(const L& l, const vec3<S>& p) {
-    { l.diffuse } -> std::convertible_to<typename L::colour_type>;
-    { l.specular } -> std::convertible_to<typename L::colour_type>;
+    { l.diffuse() } -> std::convertible_to<typename L::colour_type>;
+    { l.specular() } -> std::convertible_to<typename L::colour_type>;
     { l.incident(p, exact_math{}) } -> std::same_as<incidence<S>>;
 };
 

@@ -94,11 +94,11 @@ template <class C, class L>
 void add_light_bound(C& bound, const L& l, const material<C>& m) {
     using T = typename C::value_type;
     if constexpr (!L::directional) {
-        bound += l.ambient * m.ambient();
+        bound += l.ambient() * m.ambient();
     } else {
         T att = 1;
         if constexpr (requires { l.falloff(); }) att = max_attenuation<C>(l.falloff());
-        const C reach = l.ambient * m.ambient() + l.diffuse * m.diffuse() + l.specular * m.specular();
+        const C reach = l.ambient() * m.ambient() + l.diffuse() * m.diffuse() + l.specular() * m.specular();
         // a channel the light cannot reach adds 0, also when att is unbounded (no Inf * 0 = NaN)
         for (std::size_t i = 0; i < C::channels; ++i) bound[i] = bound[i] + (reach[i] > T(0) ? att * reach[i] : T(0));
     }

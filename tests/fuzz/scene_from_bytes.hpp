@@ -178,9 +178,9 @@ std::vector<long double> intensity_bound(const fuzz_scene<C>& scene) {
     const material<C>& m = scene.surface;
     auto term = [&](const auto& light, long double att_max) {
         for (std::size_t i = 0; i < C::lit_channels; ++i) {
-            long double t = (long double)light.ambient[i] * m.ambient()[i];
+            long double t = (long double)light.ambient()[i] * m.ambient()[i];
             if constexpr (std::remove_cvref_t<decltype(light)>::directional)
-                t += (long double)light.diffuse[i] * m.diffuse()[i] + (long double)light.specular[i] * m.specular()[i];
+                t += (long double)light.diffuse()[i] * m.diffuse()[i] + (long double)light.specular()[i] * m.specular()[i];
             // + the rounding of the products k * I in T, which is absolute (not relative) when
             // they are subnormal: up to half the smallest subnormal each, then scaled by att.
             bound[i] += att_max * (t + 4 * (long double)std::numeric_limits<typename C::value_type>::denorm_min());

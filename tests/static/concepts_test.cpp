@@ -40,6 +40,9 @@ static_assert(!ReflectionModel<rgb<float>>);
 static_assert(Light<ambient_light<rgb_f>> && Light<directional_light<rgb_f>> && Light<point_light<rgb_f>> &&
               Light<spot_light<rgb_f>> && Light<spot_light<spectrum<double, 8>>, double>);
 static_assert(!Light<int> && !Light<rgb_f> && !Light<material<rgb_f>>);
+// Intensities are validated at construction and cannot be overwritten afterwards.
+static_assert(!std::is_assignable_v<decltype(std::declval<directional_light<rgb_f>&>().diffuse()), rgb_f>);
+static_assert(!std::is_assignable_v<decltype(std::declval<spot_light<rgb_f>&>().ambient()), rgb_f>);
 
 // LightSet: tuples of lights and of ranges of lights, or a range of one light type
 static_assert(LightSet<std::tuple<ambient_light<rgb_f>, directional_light<rgb_f>, spot_light<rgb_f>>>);
