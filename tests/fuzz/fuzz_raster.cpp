@@ -1,4 +1,4 @@
-// libFuzzer target: byte-decoded meshes, matrices, materials, lights, options and target sizes drawn by illum::renderer (float and double, every interpolator and overflow policy, sequential and tiled), aborting on a guard-pixel write, a NaN/Inf or out-of-range pixel, or a tiled image that differs from the sequential one.
+// libFuzzer target: byte-decoded meshes, matrices, materials, lights, options and target sizes drawn by illum::renderer (float and double, every interpolator, overflow policy and depth test, sequential, tiled and SIMD fragments), aborting on a guard-pixel write, a NaN/Inf or out-of-range pixel, or a tiled or SIMD image that differs from the sequential scalar one.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -6,6 +6,7 @@
 #include <limits>
 #include <span>
 #include <tuple>
+#include <type_traits>
 #include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -18,6 +19,7 @@
 #include <illum/raster.hpp>
 #include <illum/reflection.hpp>
 #include <illum/renderer.hpp>
+#include <illum/simd_raster.hpp>
 
 #include "scene_from_bytes.hpp"
 
@@ -33,6 +35,7 @@ struct draw_input {
     mesh geometry;
     glm::mat4 model_view{1.f}, projection{1.f};
     int tile = 8;
+    float clear_depth = 1.f; // the depth buffer's initial value, so EQUAL/GREATER/... tests see both outcomes
 };
 
 glm::mat4 read_matrix(fuzz::byte_source& in, bool projection) {
@@ -87,6 +90,10 @@ draw_input read_draw(fuzz::byte_source& in) {
     d.guard = 1 + (size_mode >> 2) % 3;
     d.depth = (size_mode & 0x20u) != 0;
     d.tile = 1 + in.byte() % 64;
+    {
+        const std::uint8_t z = in.byte();
+        d.clear_depth = z < 200 ? 1.f : float(z - 200) / 55.f; // mostly 1 (GL's default), else a value in [0, 1]
+    }
 
     raster_options& o = d.options;
     const std::uint8_t view_mode = in.byte();
@@ -148,7 +155,7 @@ struct guarded_target {
         for (int y = 0; y < height; ++y)
             for (int x = 0; x < width; ++x) {
                 colour[index(x, y)] = C::zero();
-                depth[index(x, y)] = 1.f;
+                depth[index(x, y)] = d.clear_depth;
             }
     }
     std::size_t index(int x, int y) const noexcept { return std::size_t(y + guard) * std::size_t(stride) + std::size_t(x + guard); }
@@ -197,11 +204,11 @@ void check_target(const guarded_target<C>& t, range_rule rule, const char* where
     }
 }
 
-template <class Lights, class Interp, class Overflow, class Exec, Colour C>
+template <class Lights, class Interp, class Overflow, class Depth, class Fragments, class Exec, Colour C>
 bool draw_once(const Lights& lights, const draw_input& d, const material<C>& mat, Exec exec,
                guarded_target<C>& t) {
-    renderer<C, Interp, blinn_phong, Lights, Overflow, infinite_viewer, exact_math, perspective_correct, depth_less,
-             Exec>
+    renderer<C, Interp, blinn_phong, Lights, Overflow, infinite_viewer, exact_math, perspective_correct, Depth,
+             Exec, Fragments>
         r(lights, blinn_phong{}, infinite_viewer{}, exact_math{}, Overflow{}, Interp{}, exec);
     r.options() = d.options;
     try {
@@ -213,13 +220,34 @@ bool draw_once(const Lights& lights, const draw_input& d, const material<C>& mat
     return true;
 }
 
-template <Colour C, class Interp, class Overflow>
+/// Aborts unless two targets hold the same bits everywhere (guards included).
+template <Colour C>
+void compare_bits(const guarded_target<C>& reference, const guarded_target<C>& other, const char* what,
+                  const char* where) {
+    for (std::size_t i = 0; i < reference.colour.size(); ++i) {
+        if (std::memcmp(&reference.colour[i], &other.colour[i], sizeof(C)) != 0)
+            fuzz::violation(what, where, i, double(other.colour[i][0]), double(reference.colour[i][0]));
+        if (std::memcmp(&reference.depth[i], &other.depth[i], sizeof(float)) != 0)
+            fuzz::violation(what, where, i, double(other.depth[i]), double(reference.depth[i]));
+    }
+}
+
+/// simd_fragments batches only Phong fragments of a float shader; elsewhere it is the scalar
+/// program and a second comparison would test nothing.
+template <Colour C, class Interp>
+inline constexpr bool simd_batches = std::is_same_v<Interp, phong_shading> && std::is_same_v<typename C::value_type, float>;
+
+/// Draws sequentially (the reference), checks the target, then redraws tiled (and with SIMD
+/// fragments where they batch) and demands the same bits. This harness is built without
+/// -march flags, so without FMA contraction, where simd_fragments is bit-identical.
+template <Colour C, class Interp, class Overflow, class Depth = depth_less>
 void render(const fuzz::fuzz_scene<C>& scene, const draw_input& d, range_rule rule, const char* where) {
     const auto lights = std::tuple{std::span(scene.ambient_lights), std::span(scene.directional_lights),
                                    std::span(scene.point_lights), std::span(scene.spot_lights)};
     using lights_type = std::remove_const_t<decltype(lights)>;
     guarded_target<C> sequential(d);
-    const bool drawn = draw_once<lights_type, Interp, Overflow>(lights, d, scene.surface, sequential_execution{}, sequential);
+    const bool drawn = draw_once<lights_type, Interp, Overflow, Depth, scalar_fragments>(
+        lights, d, scene.surface, sequential_execution{}, sequential);
     check_target(sequential, rule, where);
     if (!drawn) {
         // A rejected draw leaves the target untouched.
@@ -229,21 +257,45 @@ void render(const fuzz::fuzz_scene<C>& scene, const draw_input& d, range_rule ru
         return;
     }
     guarded_target<C> tiled(d);
-    const bool tiled_drawn =
-        draw_once<lights_type, Interp, Overflow>(lights, d, scene.surface, tiled_execution{2, d.tile}, tiled);
-    if (!tiled_drawn) fuzz::violation("tiled draw rejected what sequential accepted", where, 0, 0, 0);
-    for (std::size_t i = 0; i < sequential.colour.size(); ++i) {
-        if (std::memcmp(&sequential.colour[i], &tiled.colour[i], sizeof(C)) != 0)
-            fuzz::violation("tiled colour differs from sequential", where, i, double(tiled.colour[i][0]),
-                            double(sequential.colour[i][0]));
-        if (std::memcmp(&sequential.depth[i], &tiled.depth[i], sizeof(float)) != 0)
-            fuzz::violation("tiled depth differs from sequential", where, i, double(tiled.depth[i]),
-                            double(sequential.depth[i]));
+    if (!draw_once<lights_type, Interp, Overflow, Depth, scalar_fragments>(lights, d, scene.surface,
+                                                                            tiled_execution{2, d.tile}, tiled))
+        fuzz::violation("tiled draw rejected what sequential accepted", where, 0, 0, 0);
+    compare_bits(sequential, tiled, "tiled image differs from sequential", where);
+    if constexpr (simd_batches<C, Interp>) {
+        guarded_target<C> batched(d);
+        if (!draw_once<lights_type, Interp, Overflow, Depth, simd_fragments<>>(lights, d, scene.surface,
+                                                                                sequential_execution{}, batched))
+            fuzz::violation("simd draw rejected what scalar accepted", where, 0, 0, 0);
+        compare_bits(sequential, batched, "simd_fragments image differs from scalar", where);
+        guarded_target<C> batched_tiled(d);
+        if (!draw_once<lights_type, Interp, Overflow, Depth, simd_fragments<>>(lights, d, scene.surface,
+                                                                                tiled_execution{2, d.tile}, batched_tiled))
+            fuzz::violation("tiled simd draw rejected what scalar accepted", where, 0, 0, 0);
+        compare_bits(sequential, batched_tiled, "tiled simd_fragments image differs from scalar", where);
+    }
+}
+
+/// The depth tests other than LESS, drawn with the clamping policy (float only, to bound the
+/// number of renderer instantiations); index 0 is LESS, covered by every other path.
+template <Colour C, class Interp>
+void by_depth(const fuzz::fuzz_scene<C>& scene, const draw_input& d, unsigned depth, const char* where) {
+    switch (depth % 8u) {
+    case 1: return render<C, Interp, clamp_overflow, depth_never>(scene, d, range_rule::clamp01, where);
+    case 2: return render<C, Interp, clamp_overflow, depth_equal>(scene, d, range_rule::clamp01, where);
+    case 3: return render<C, Interp, clamp_overflow, depth_lequal>(scene, d, range_rule::clamp01, where);
+    case 4: return render<C, Interp, clamp_overflow, depth_greater>(scene, d, range_rule::clamp01, where);
+    case 5: return render<C, Interp, clamp_overflow, depth_notequal>(scene, d, range_rule::clamp01, where);
+    case 6: return render<C, Interp, clamp_overflow, depth_gequal>(scene, d, range_rule::clamp01, where);
+    case 7: return render<C, Interp, clamp_overflow, depth_always>(scene, d, range_rule::clamp01, where);
+    default: return render<C, Interp, clamp_overflow>(scene, d, range_rule::clamp01, where);
     }
 }
 
 template <Colour C, class Interp>
-void by_overflow(const fuzz::fuzz_scene<C>& scene, const draw_input& d, unsigned policy, const char* where) {
+void by_overflow(const fuzz::fuzz_scene<C>& scene, const draw_input& d, unsigned policy, unsigned depth,
+                 const char* where) {
+    if constexpr (std::is_same_v<typename C::value_type, float>)
+        if (depth % 8u != 0) return by_depth<C, Interp>(scene, d, depth, where);
     switch (policy % 3u) {
     case 0: render<C, Interp, clamp_overflow>(scene, d, range_rule::clamp01, where); break;
     case 1: render<C, Interp, keep_hdr>(scene, d, range_rule::hdr, where); break;
@@ -255,11 +307,11 @@ template <Colour C>
 void run(fuzz::byte_source& in, std::uint8_t config) {
     const fuzz::fuzz_scene<C> scene = fuzz::scene_from_bytes<C>(in);
     const draw_input d = read_draw(in);
-    const unsigned policy = (config >> 3) & 3u;
+    const unsigned policy = (config >> 3) & 3u, depth = (config >> 5) & 7u;
     switch ((config >> 1) & 3u) {
-    case 0: by_overflow<C, flat_shading<>>(scene, d, policy, "flat"); break;
-    case 1: by_overflow<C, phong_shading>(scene, d, policy, "phong"); break;
-    default: by_overflow<C, gouraud_shading>(scene, d, policy, "gouraud"); break;
+    case 0: by_overflow<C, flat_shading<>>(scene, d, policy, depth, "flat"); break;
+    case 1: by_overflow<C, phong_shading>(scene, d, policy, depth, "phong"); break;
+    default: by_overflow<C, gouraud_shading>(scene, d, policy, depth, "gouraud"); break;
     }
 }
 
