@@ -6,7 +6,9 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include <illum/gl.hpp>
@@ -121,8 +123,11 @@ TEST_CASE("Table 2.10 defaults", "[gl]") {
     int vp[4] = {};
     gl.get_integerv(VIEWPORT, vp);
     CHECK((vp[0] == 0 && vp[1] == 0 && vp[2] == 32 && vp[3] == 24));
-    for (enum_type cap : {LIGHTING, LIGHT0, DEPTH_TEST, CULL_FACE, NORMALIZE, RESCALE_NORMAL})
+    for (enum_type cap : {LIGHTING, LIGHT0, DEPTH_TEST, CULL_FACE, NORMALIZE, RESCALE_NORMAL, COLOR_MATERIAL,
+                          VERTEX_ARRAY, NORMAL_ARRAY, COLOR_ARRAY})
         CHECK_FALSE(gl.is_enabled(cap));
+    CHECK(geti(gl, COLOR_MATERIAL_FACE) == int(FRONT_AND_BACK));
+    CHECK(geti(gl, COLOR_MATERIAL_PARAMETER) == int(AMBIENT_AND_DIFFUSE));
     float current[4] = {};
     gl.get_floatv(CURRENT_COLOR, current);
     CHECK((current[0] == 1 && current[1] == 1 && current[2] == 1 && current[3] == 1));
@@ -175,10 +180,22 @@ TEST_CASE("Out-of-range parameters are INVALID_VALUE and change nothing", "[gl]"
         CHECK(gl.get_error() == INVALID_VALUE);
         CHECK(light1(gl, LIGHT2, att) == before);
     }
-    // negative or non-finite colours (a documented departure: the library's invariants)
-    set4(gl, LIGHT0, DIFFUSE, 0.5f, -0.1f, 0, 1);
-    CHECK(gl.get_error() == INVALID_VALUE);
-    CHECK(light4(gl, LIGHT0, DIFFUSE) == std::array<float, 4>{1, 1, 1, 1});
+    // non-finite colours (a documented departure: no NaN may reach a pixel); negatives are valid
+    const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+    for (float bad : {nan, inf, -inf}) {
+        set4(gl, LIGHT0, DIFFUSE, 0.5f, bad, 0, 1);
+        CHECK(gl.get_error() == INVALID_VALUE);
+        CHECK(light4(gl, LIGHT0, DIFFUSE) == std::array<float, 4>{1, 1, 1, 1});
+        mat4(gl, FRONT_AND_BACK, EMISSION, 0, 0, 0, bad);
+        CHECK(gl.get_error() == INVALID_VALUE);
+        CHECK(mat4get(gl, BACK, EMISSION) == std::array<float, 4>{0, 0, 0, 1});
+        const float amb[4] = {bad, 0, 0, 1};
+        gl.light_modelfv(LIGHT_MODEL_AMBIENT, amb);
+        CHECK(gl.get_error() == INVALID_VALUE);
+        std::array<float, 4> scene{};
+        gl.get_floatv(LIGHT_MODEL_AMBIENT, scene.data());
+        CHECK(scene == std::array<float, 4>{0.2f, 0.2f, 0.2f, 1});
+    }
     gl.viewport(0, 0, -1, 4);
     CHECK(gl.get_error() == INVALID_VALUE);
     gl.frustum(-1, 1, -1, 1, 0, 10);
@@ -256,19 +273,45 @@ TEST_CASE("begin/end misuse is INVALID_OPERATION", "[gl]") {
     gl.begin(TRIANGLES);
     CHECK(gl.get_error() == INVALID_OPERATION);
     // state changes inside begin/end are refused and change nothing
-    gl.enable(LIGHTING);
-    gl.shade_model(FLAT);
-    gl.materialf(FRONT, SHININESS, 5);
-    gl.load_identity();
-    gl.clear(COLOR_BUFFER_BIT);
-    CHECK(gl.get_error() == INVALID_OPERATION);
+    // (GL 2.1 2.6.3 allows only vertex attributes, Material and a few others inside)
+    const std::vector<std::function<void()>> refused = {
+        [&] { gl.enable(LIGHTING); },
+        [&] { gl.shade_model(FLAT); },
+        [&] { gl.load_identity(); },
+        [&] { gl.clear(COLOR_BUFFER_BIT); },
+        [&] { set4(gl, LIGHT0, DIFFUSE, 0.5f, 0.5f, 0.5f, 1); },
+        [&] { gl.lightf(LIGHT0, SPOT_EXPONENT, 3); },
+        [&] { gl.light_modeli(LIGHT_MODEL_TWO_SIDE, 1); },
+        [&] { gl.color_material(FRONT, DIFFUSE); },
+        [&] { gl.enable(COLOR_MATERIAL); },
+        [&] { gl.color_pointer(3, FLOAT, 0, static_cast<const void*>(nullptr)); },
+        [&] { gl.draw_arrays(TRIANGLES, 0, 3); },
+    };
+    for (std::size_t k = 0; k < refused.size(); ++k) {
+        refused[k]();
+        INFO("call " << k);
+        CHECK(gl.get_error() == INVALID_OPERATION);
+    }
     gl.end();
     CHECK(gl.get_error() == NO_ERROR);
     CHECK_FALSE(gl.is_enabled(LIGHTING));
+    CHECK_FALSE(gl.is_enabled(COLOR_MATERIAL));
     CHECK(geti(gl, SHADE_MODEL) == int(SMOOTH));
+    CHECK(geti(gl, LIGHT_MODEL_TWO_SIDE) == 0);
+    CHECK(geti(gl, COLOR_MATERIAL_PARAMETER) == int(AMBIENT_AND_DIFFUSE));
+    CHECK(light4(gl, LIGHT0, DIFFUSE) == std::array<float, 4>{1, 1, 1, 1});
+    CHECK(light1(gl, LIGHT0, SPOT_EXPONENT) == 0);
+    // Material is allowed between begin and end, and stays the current material after end
+    gl.begin(TRIANGLES);
+    gl.materialf(FRONT, SHININESS, 5);
+    mat4(gl, BACK, AMBIENT, -0.5f, 0.25f, 0, 1);
+    gl.end();
+    CHECK(gl.get_error() == NO_ERROR);
     float n[4] = {9, 9, 9, 9};
     gl.get_materialfv(FRONT, SHININESS, n);
-    CHECK(n[0] == 0);
+    CHECK(n[0] == 5);
+    CHECK(mat4get(gl, BACK, AMBIENT) == std::array<float, 4>{-0.5f, 0.25f, 0, 1});
+    CHECK(mat4get(gl, FRONT, AMBIENT) == std::array<float, 4>{0.2f, 0.2f, 0.2f, 1});
 }
 
 TEST_CASE("Matrix stacks overflow at 32 and underflow at 1", "[gl]") {
@@ -761,4 +804,405 @@ TEST_CASE("Non-finite input never produces a NaN pixel", "[gl]") {
             for (int k = 0; k < 4; ++k) all_finite = all_finite && std::isfinite(gl.colour_buffer()(x, y)[std::size_t(k)]);
     CHECK(all_finite);
     CHECK_THAT(gl.pixel(8, 1)[0], WithinAbs(0.04, tol)); // zero normal: ambient only
+}
+
+TEST_CASE("Signed colours: negative lights and materials are accepted, stored and lit by the GL equation", "[gl]") {
+    probe_context gl;
+    gl.enable(LIGHTING);
+    gl.enable(LIGHT0); // diffuse = specular = 1, towards +z
+    const glm::vec3 up{0, 0, 1};
+
+    SECTION("stored as given") {
+        set4(gl, LIGHT1, SPECULAR, -0.5f, 0.25f, -2, -1);
+        mat4(gl, FRONT_AND_BACK, AMBIENT_AND_DIFFUSE, -1e30f, 0, -0.f, 0.5f);
+        const float amb[4] = {-0.1f, -0.2f, 0.3f, 1};
+        gl.light_modelfv(LIGHT_MODEL_AMBIENT, amb);
+        CHECK(gl.get_error() == NO_ERROR);
+        CHECK(light4(gl, LIGHT1, SPECULAR) == std::array<float, 4>{-0.5f, 0.25f, -2, -1});
+        CHECK(mat4get(gl, BACK, DIFFUSE) == std::array<float, 4>{-1e30f, 0, 0, 0.5f});
+        CHECK(mat4get(gl, FRONT, AMBIENT) == std::array<float, 4>{-1e30f, 0, 0, 0.5f});
+        std::array<float, 4> scene{};
+        gl.get_floatv(LIGHT_MODEL_AMBIENT, scene.data());
+        CHECK(scene == std::array<float, 4>{-0.1f, -0.2f, 0.3f, 1});
+        // a huge negative material under a positive light: clamped to 0, never NaN
+        const auto c = gl.flat_colour({0, 0, 0}, up);
+        CHECK(c[0] == 0.f);
+        CHECK_THAT(c[3], WithinAbs(0.5, tol));
+    }
+    SECTION("a negative light subtracts from a positive one (flat-lit quad)") {
+        gl.enable(LIGHT1);
+        set4(gl, LIGHT1, DIFFUSE, -0.3f, -0.6f, -1.2f, 1); // same direction (0, 0, 1) as LIGHT0
+        // c = 0.2 * 0.2 + 0.8 * (1 + d1): r 0.04 + 0.56, g 0.04 + 0.32, b 0.04 - 0.16 -> 0
+        gl.shade_model(FLAT);
+        gl.normal3f(0, 0, 1);
+        gl.begin(QUADS);
+        gl.vertex3f(-8, -8, 0);
+        gl.vertex3f(8, -8, 0);
+        gl.vertex3f(8, 8, 0);
+        gl.vertex3f(-8, 8, 0);
+        gl.end();
+        for (const auto& [x, y] : {std::pair{8, 1}, std::pair{2, 13}}) { // both triangles of the quad
+            const auto c = gl.pixel(x, y);
+            CHECK_THAT(c[0], WithinAbs(0.60, tol));
+            CHECK_THAT(c[1], WithinAbs(0.36, tol));
+            CHECK(c[2] == 0.f);
+            CHECK_THAT(c[3], WithinAbs(1.0, tol));
+        }
+        std::uint8_t px[4] = {};
+        gl.read_pixels(8, 1, 1, 1, RGBA, UNSIGNED_BYTE, px);
+        CHECK((px[0] == 153 && px[1] == 92 && px[2] == 0 && px[3] == 255)); // round(255 * 0.6), round(255 * 0.36)
+    }
+    SECTION("negative specular light: SINGLE_COLOR clamps the signed sum, SEPARATE each part") {
+        set4(gl, LIGHT0, SPECULAR, -1, -1, -1, 1);
+        mat4(gl, FRONT, SPECULAR, 0.5f, 0.5f, 0.5f, 1); // n.h = 1, shininess 0: spec = -0.5
+        CHECK_THAT(gl.flat_colour({0, 0, 0}, up)[0], WithinAbs(0.84 - 0.5, tol));
+        gl.light_modeli(LIGHT_MODEL_COLOR_CONTROL, int(SEPARATE_SPECULAR_COLOR));
+        CHECK_THAT(gl.flat_colour({0, 0, 0}, up)[0], WithinAbs(0.84, tol)); // secondary clamp(-0.5) = 0
+    }
+    SECTION("negative material ambient and emission under positive lights") {
+        set4(gl, LIGHT0, AMBIENT, 0.4f, 0.4f, 0.4f, 1);
+        mat4(gl, FRONT, AMBIENT, -0.5f, 0, 0.5f, 1);
+        mat4(gl, FRONT, EMISSION, -0.25f, 0.1f, 0, 1);
+        // r: -0.25 + (0.2 + 0.4)(-0.5) + 0.8 = 0.25; g: 0.1 + 0.8 = 0.9; b: 0.6 * 0.5 + 0.8 -> 1
+        const auto c = gl.flat_colour({0, 0, 0}, up);
+        CHECK_THAT(c[0], WithinAbs(0.25, tol));
+        CHECK_THAT(c[1], WithinAbs(0.9, tol));
+        CHECK_THAT(c[2], WithinAbs(1.0, tol));
+    }
+    SECTION("negative material times negative light adds; alpha is the diffuse alpha") {
+        set4(gl, LIGHT0, DIFFUSE, -1, -1, 0.5f, 1);
+        mat4(gl, FRONT, DIFFUSE, -0.5f, 0.5f, -0.5f, 0.75f);
+        // r 0.04 + 0.5, g 0.04 - 0.5 -> 0, b 0.04 - 0.25 -> 0
+        const auto c = gl.flat_colour({0, 0, 0}, up);
+        CHECK_THAT(c[0], WithinAbs(0.54, tol));
+        CHECK(c[1] == 0.f);
+        CHECK(c[2] == 0.f);
+        CHECK_THAT(c[3], WithinAbs(0.75, tol));
+    }
+    SECTION("negative scene ambient, and a negative directional spot light (spot folded in)") {
+        const float amb[4] = {-0.5f, 0, 0, 1};
+        gl.light_modelfv(LIGHT_MODEL_AMBIENT, amb); // r: -0.5 * 0.2 + 0.8 = 0.7
+        gl.enable(LIGHT1);
+        set4(gl, LIGHT1, DIFFUSE, -0.5f, -0.5f, -0.5f, 1);
+        set4(gl, LIGHT1, POSITION, 0, 0, 1, 0);
+        const float dir[3] = {0.5f, 0, -0.86602540f}; // 30 degrees off -VP: spot = cos^2 30 = 0.75
+        gl.lightfv(LIGHT1, SPOT_DIRECTION, dir);
+        gl.lightf(LIGHT1, SPOT_CUTOFF, 45);
+        gl.lightf(LIGHT1, SPOT_EXPONENT, 2);
+        const auto c = gl.flat_colour({0, 0, 0}, up);
+        CHECK_THAT(c[0], WithinAbs(0.7 - 0.8 * 0.5 * 0.75, 1e-5));
+        CHECK_THAT(c[1], WithinAbs(0.8 - 0.8 * 0.5 * 0.75, 1e-5));
+    }
+    SECTION("negative positional light with attenuation, two-sided") {
+        gl.disable(LIGHT0);
+        gl.enable(LIGHT2);
+        set4(gl, LIGHT2, POSITION, 0, 0, -1, 1); // behind the vertex (the back side faces it)
+        set4(gl, LIGHT2, DIFFUSE, -0.5f, 1, 0, 1);
+        gl.lightf(LIGHT2, CONSTANT_ATTENUATION, 2); // att 1/2
+        gl.light_modeli(LIGHT_MODEL_TWO_SIDE, 1);
+        mat4(gl, BACK, DIFFUSE, 1, 1, 1, 1);
+        // the probe triangle is front facing: normal (0, 0, 1), n.L = -1: front = ambient 0.04;
+        // drawn clockwise it is back facing: -n, n.L = 1: r 0.04 - 0.25 -> 0, g 0.04 + 0.5
+        CHECK_THAT(gl.flat_colour({0, 0, 0}, up)[1], WithinAbs(0.04, tol));
+        gl.clear(COLOR_BUFFER_BIT);
+        gl.begin(TRIANGLES);
+        gl.vertex3f(100, -100, 0);
+        gl.vertex3f(-100, -100, 0);
+        gl.vertex3f(0, 0, 0);
+        gl.end();
+        const auto c = gl.pixel(8, 1);
+        CHECK(c[0] == 0.f);
+        CHECK_THAT(c[1], WithinAbs(0.54, tol));
+    }
+}
+
+TEST_CASE("Material changes between begin and end apply to the vertices after them (SMOOTH and FLAT)", "[gl]") {
+    // triangle A(-8,-8) B(8,-8) C(-8,8); window pixel (4, 4) = eye (-3.5, -3.5): weights
+    // A 7/16, B 4.5/16, C 4.5/16. A and B lit with diffuse 0.8 (0.84), C with 0.2 (0.24).
+    for (enum_type shading : {SMOOTH, FLAT})
+        for (enum_type convention : {LAST_VERTEX_CONVENTION, FIRST_VERTEX_CONVENTION}) {
+            probe_context gl;
+            gl.enable(LIGHTING);
+            gl.enable(LIGHT0);
+            gl.shade_model(shading);
+            gl.provoking_vertex(convention);
+            gl.normal3f(0, 0, 1);
+            gl.begin(TRIANGLES);
+            gl.vertex3f(-8, -8, 0);
+            gl.vertex3f(8, -8, 0);
+            mat4(gl, FRONT, DIFFUSE, 0.5f, 0.5f, 0.5f, 1); // overwritten before any vertex uses it
+            mat4(gl, FRONT, DIFFUSE, 0.2f, 0.3f, 0.4f, 1);
+            gl.vertex3f(-8, 8, 0);
+            gl.end();
+            CHECK(gl.get_error() == NO_ERROR);
+            INFO("shading " << shading << " convention " << convention);
+            const auto c = gl.pixel(4, 4);
+            if (shading == FLAT) {
+                CHECK_THAT(c[0], WithinAbs(convention == LAST_VERTEX_CONVENTION ? 0.24 : 0.84, tol));
+                CHECK_THAT(c[1], WithinAbs(convention == LAST_VERTEX_CONVENTION ? 0.34 : 0.84, tol));
+            } else {
+                CHECK_THAT(c[0], WithinAbs(0.84 - 4.5 / 16 * 0.6, 1e-4));
+                CHECK_THAT(c[1], WithinAbs(0.84 - 4.5 / 16 * 0.5, 1e-4));
+            }
+            // after end the material set inside stays current
+            CHECK(mat4get(gl, FRONT, DIFFUSE) == std::array<float, 4>{0.2f, 0.3f, 0.4f, 1});
+        }
+    // several materials in one batch: each triangle keeps its own
+    probe_context gl;
+    gl.enable(LIGHTING);
+    gl.enable(LIGHT0);
+    gl.shade_model(FLAT);
+    gl.normal3f(0, 0, 1);
+    gl.begin(TRIANGLES);
+    for (int k = 0; k < 2; ++k) {
+        const float x0 = k == 0 ? -8.f : 0.f;
+        mat4(gl, FRONT, EMISSION, 0.1f * float(k + 1), 0, 0, 1);
+        gl.vertex3f(x0, -8, 0);
+        gl.vertex3f(x0 + 8, -8, 0);
+        gl.vertex3f(x0, 0, 0);
+    }
+    gl.end();
+    CHECK_THAT(gl.pixel(1, 1)[0], WithinAbs(0.94, tol));  // first triangle: emission 0.1
+    CHECK_THAT(gl.pixel(9, 1)[0], WithinAbs(1.0, tol));   // 0.2 + 0.84 clamped
+    CHECK_THAT(gl.pixel(9, 1)[1], WithinAbs(0.84, tol));
+}
+
+TEST_CASE("COLOR_MATERIAL: errors, state, tracking of the current colour", "[gl]") {
+    context<> gl(4, 4);
+    gl.color_material(0x0406 /* LEFT */, DIFFUSE);
+    CHECK(gl.get_error() == INVALID_ENUM);
+    for (enum_type bad : {SHININESS, POSITION, enum_type(0x1603)}) {
+        gl.color_material(FRONT, bad);
+        CHECK(gl.get_error() == INVALID_ENUM);
+    }
+    CHECK(geti(gl, COLOR_MATERIAL_FACE) == int(FRONT_AND_BACK));
+    CHECK(geti(gl, COLOR_MATERIAL_PARAMETER) == int(AMBIENT_AND_DIFFUSE));
+
+    // disabled: colours do not touch the material
+    gl.color4f(0.1f, 0.2f, 0.3f, 0.4f);
+    CHECK(mat4get(gl, FRONT, DIFFUSE) == std::array<float, 4>{0.8f, 0.8f, 0.8f, 1});
+    // enabling copies the current colour into ambient and diffuse of both faces
+    gl.enable(COLOR_MATERIAL);
+    CHECK(gl.is_enabled(COLOR_MATERIAL));
+    for (enum_type face : {FRONT, BACK})
+        for (enum_type p : {AMBIENT, DIFFUSE}) CHECK(mat4get(gl, face, p) == std::array<float, 4>{0.1f, 0.2f, 0.3f, 0.4f});
+    CHECK(mat4get(gl, FRONT, SPECULAR) == std::array<float, 4>{0, 0, 0, 1});
+    gl.color3f(-0.5f, 2, 0); // signed, unclamped
+    CHECK(mat4get(gl, BACK, AMBIENT) == std::array<float, 4>{-0.5f, 2, 0, 1});
+    // a tracked parameter ignores materialfv while enabled; an untracked one does not
+    mat4(gl, FRONT, DIFFUSE, 0.7f, 0.7f, 0.7f, 1);
+    mat4(gl, FRONT, SPECULAR, 0.6f, 0.6f, 0.6f, 1);
+    CHECK(gl.get_error() == NO_ERROR);
+    CHECK(mat4get(gl, FRONT, DIFFUSE) == std::array<float, 4>{-0.5f, 2, 0, 1});
+    CHECK(mat4get(gl, FRONT, SPECULAR) == std::array<float, 4>{0.6f, 0.6f, 0.6f, 1});
+    // each mode and face: the selection takes the current colour at once and follows it
+    struct mode_case {
+        enum_type mode;
+        std::array<enum_type, 2> params;
+    };
+    context<> defaults(1, 1);
+    for (const mode_case& m : {mode_case{EMISSION, {EMISSION, EMISSION}}, mode_case{AMBIENT, {AMBIENT, AMBIENT}},
+                               mode_case{DIFFUSE, {DIFFUSE, DIFFUSE}}, mode_case{SPECULAR, {SPECULAR, SPECULAR}},
+                               mode_case{AMBIENT_AND_DIFFUSE, {AMBIENT, DIFFUSE}}})
+        for (enum_type face : {FRONT, BACK, FRONT_AND_BACK}) {
+            context<> c(4, 4);
+            c.color4f(0.25f, 0.5f, 0.75f, 1);
+            c.color_material(face, m.mode); // disabled: nothing tracked yet
+            CHECK(mat4get(c, FRONT, m.params[0]) == mat4get(defaults, FRONT, m.params[0]));
+            c.enable(COLOR_MATERIAL);
+            CHECK(mat4get(c, face == BACK ? BACK : FRONT, m.params[1]) == std::array<float, 4>{0.25f, 0.5f, 0.75f, 1});
+            CHECK(c.get_error() == NO_ERROR);
+            CHECK(geti(c, COLOR_MATERIAL_FACE) == int(face));
+            CHECK(geti(c, COLOR_MATERIAL_PARAMETER) == int(m.mode));
+            c.color4f(0.125f, -1, 3, 0.5f);
+            INFO("mode " << m.mode << " face " << face);
+            for (enum_type f : {FRONT, BACK}) {
+                const bool selected = face == FRONT_AND_BACK || face == f;
+                for (enum_type p : m.params)
+                    CHECK(mat4get(c, f, p) == (selected ? std::array<float, 4>{0.125f, -1, 3, 0.5f} : mat4get(defaults, f, p)));
+            }
+            c.disable(COLOR_MATERIAL);
+            c.color3f(0, 0, 0); // no longer tracked
+            const enum_type f = face == BACK ? BACK : FRONT;
+            CHECK(mat4get(c, f, m.params[0]) == std::array<float, 4>{0.125f, -1, 3, 0.5f});
+        }
+}
+
+TEST_CASE("COLOR_MATERIAL in immediate mode lights each vertex with its colour", "[gl]") {
+    for (enum_type convention : {LAST_VERTEX_CONVENTION, FIRST_VERTEX_CONVENTION}) {
+        probe_context gl;
+        gl.enable(LIGHTING);
+        gl.enable(LIGHT0);
+        gl.color_material(FRONT, DIFFUSE);
+        gl.enable(COLOR_MATERIAL);
+        gl.shade_model(FLAT);
+        gl.provoking_vertex(convention);
+        gl.normal3f(0, 0, 1);
+        gl.begin(TRIANGLES);
+        gl.color3f(0.5f, 0.25f, 1);
+        gl.vertex3f(-100, -100, 0);
+        gl.color3f(0.1f, 0.2f, 0.3f);
+        gl.vertex3f(100, -100, 0);
+        gl.color4f(0.3f, -0.5f, 0.6f, 0.5f);
+        gl.vertex3f(0, 0, 0);
+        gl.end();
+        const auto c = gl.pixel(8, 1);
+        // lit = 0.2 * 0.2 + d (light diffuse 1, n.L = 1); alpha = d.alpha
+        if (convention == LAST_VERTEX_CONVENTION) {
+            CHECK_THAT(c[0], WithinAbs(0.34, tol));
+            CHECK(c[1] == 0.f);
+            CHECK_THAT(c[2], WithinAbs(0.64, tol));
+            CHECK_THAT(c[3], WithinAbs(0.5, tol));
+        } else {
+            CHECK_THAT(c[0], WithinAbs(0.54, tol));
+            CHECK_THAT(c[1], WithinAbs(0.29, tol));
+            CHECK_THAT(c[2], WithinAbs(1.0, tol));
+        }
+        CHECK(mat4get(gl, FRONT, DIFFUSE) == std::array<float, 4>{0.3f, -0.5f, 0.6f, 0.5f});
+        CHECK(mat4get(gl, BACK, DIFFUSE) == std::array<float, 4>{0.8f, 0.8f, 0.8f, 1});
+    }
+}
+
+TEST_CASE("Colour arrays: unlit vertex colours, COLOR_MATERIAL per array vertex", "[gl]") {
+    const std::vector<float> positions = {-8, -8, 0, 8, -8, 0, 8, 8, 0, -8, 8, 0};
+    const std::vector<float> colours3 = {0.5f, 0.25f, 0.1f, 0.2f, 0.4f, 0.6f, 0.9f, 0.1f, 0.3f, 0.7f, 0.7f, 0.0f};
+    const std::uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
+    SECTION("unlit, flat: the provoking vertex's array colour (size 3: alpha 1)") {
+        probe_context gl;
+        gl.shade_model(FLAT);
+        gl.vertex_pointer(3, FLOAT, 0, positions.data());
+        gl.color_pointer(3, FLOAT, 0, colours3.data());
+        gl.enable_client_state(VERTEX_ARRAY);
+        gl.enable_client_state(COLOR_ARRAY);
+        CHECK(gl.is_enabled(COLOR_ARRAY));
+        gl.draw_elements(TRIANGLES, 6, UNSIGNED_INT, idx);
+        CHECK(gl.get_error() == NO_ERROR);
+        const auto a = gl.pixel(8, 1), b = gl.pixel(2, 13); // triangle (0,1,2): vertex 2; (0,2,3): vertex 3
+        CHECK_THAT(a[0], WithinAbs(0.9, tol));
+        CHECK_THAT(a[2], WithinAbs(0.3, tol));
+        CHECK_THAT(a[3], WithinAbs(1.0, tol));
+        CHECK_THAT(b[0], WithinAbs(0.7, tol));
+        CHECK_THAT(b[1], WithinAbs(0.7, tol));
+        float current[4] = {};
+        gl.get_floatv(CURRENT_COLOR, current);
+        CHECK(current[0] == 1); // the current colour is not changed by the array
+    }
+    SECTION("lit with COLOR_MATERIAL (AMBIENT_AND_DIFFUSE): 0.2 c + c per vertex, size 4 with stride") {
+        // interleaved rgba + one padding float: stride 20 bytes
+        std::vector<float> rgba;
+        for (int k = 0; k < 4; ++k) {
+            for (int j = 0; j < 3; ++j) rgba.push_back(colours3[std::size_t(3 * k + j)]);
+            rgba.push_back(0.5f + 0.1f * float(k));
+            rgba.push_back(-99.f);
+        }
+        probe_context gl;
+        gl.enable(LIGHTING);
+        gl.enable(LIGHT0);
+        gl.enable(COLOR_MATERIAL);
+        gl.shade_model(FLAT);
+        gl.vertex_pointer(3, FLOAT, 0, positions.data());
+        gl.color_pointer(4, FLOAT, 5 * sizeof(float), rgba.data());
+        gl.enable_client_state(VERTEX_ARRAY);
+        gl.enable_client_state(COLOR_ARRAY);
+        gl.draw_elements(TRIANGLES, std::span<const std::uint32_t>(idx));
+        CHECK(gl.get_error() == NO_ERROR);
+        const auto a = gl.pixel(8, 1), b = gl.pixel(2, 13);
+        CHECK_THAT(a[0], WithinAbs(1.0, tol)); // 1.2 * 0.9 clamped
+        CHECK_THAT(a[1], WithinAbs(0.12, tol));
+        CHECK_THAT(a[2], WithinAbs(0.36, tol));
+        CHECK_THAT(a[3], WithinAbs(0.7, tol));
+        CHECK_THAT(b[0], WithinAbs(0.84, tol));
+        CHECK_THAT(b[2], WithinAbs(0.0, tol));
+        CHECK_THAT(b[3], WithinAbs(0.8, tol));
+        // the material is not changed by array colours (the current colour stays (1,1,1,1))
+        CHECK(mat4get(gl, FRONT, DIFFUSE) == std::array<float, 4>{1, 1, 1, 1});
+    }
+    SECTION("errors") {
+        context<> gl(4, 4);
+        for (int size : {2, 5}) {
+            gl.color_pointer(size, FLOAT, 0, colours3.data());
+            CHECK(gl.get_error() == INVALID_VALUE);
+        }
+        gl.color_pointer(3, FLOAT, -4, colours3.data());
+        CHECK(gl.get_error() == INVALID_VALUE);
+        gl.color_pointer(3, UNSIGNED_BYTE, 0, colours3.data());
+        CHECK(gl.get_error() == INVALID_ENUM);
+        gl.color_pointer(3, FLOAT, 0, std::span<const float>(colours3));
+        CHECK(gl.get_error() == NO_ERROR);
+    }
+}
+
+TEST_CASE("Span arrays are bounds-checked: out-of-range elements are INVALID_VALUE, nothing drawn", "[gl]") {
+    const std::vector<float> positions = {-8, -8, 0, 8, -8, 0, 8, 8, 0, -8, 8, 0};
+    const std::vector<float> normals = {0, 0, 1, 0, 0, 1, 0, 0, 1};    // 3 normals only
+    const std::vector<float> colours = {1, 0, 0, 0, 1, 0, 0, 0, 1, 1}; // 3 rgb + 1 float
+    auto make = [&](probe_context& gl) {
+        gl.clear_color(0.25f, 0.25f, 0.25f, 0.25f);
+        gl.clear(COLOR_BUFFER_BIT);
+        gl.vertex_pointer(3, FLOAT, 0, std::span<const float>(positions));
+        gl.enable_client_state(VERTEX_ARRAY);
+    };
+    const auto untouched = [](const probe_context& gl) {
+        for (int y = 0; y < 16; ++y)
+            for (int x = 0; x < 16; ++x)
+                if (gl.colour_buffer()(x, y) != illum::rgba_f{{0.25f, 0.25f, 0.25f, 0.25f}}) return false;
+        return true;
+    };
+    probe_context gl;
+    make(gl);
+    gl.draw_arrays(TRIANGLE_FAN, 1, 4); // elements 1..4: 4 is outside
+    CHECK(gl.get_error() == INVALID_VALUE);
+    CHECK(untouched(gl));
+    const std::uint32_t i32[3] = {0, 1, 4};
+    gl.draw_elements(TRIANGLES, 3, UNSIGNED_INT, i32);
+    CHECK(gl.get_error() == INVALID_VALUE);
+    const std::uint16_t i16[3] = {0, 65535, 1};
+    gl.draw_elements(TRIANGLES, std::span<const std::uint16_t>(i16));
+    CHECK(gl.get_error() == INVALID_VALUE);
+    const std::uint8_t i8[3] = {0, 1, 200};
+    gl.draw_elements(TRIANGLES, std::span<const std::uint8_t>(i8));
+    CHECK(gl.get_error() == INVALID_VALUE);
+    CHECK(untouched(gl));
+    // a short normal array matters only while NORMAL_ARRAY is enabled
+    gl.normal_pointer(FLOAT, 0, std::span<const float>(normals));
+    gl.enable_client_state(NORMAL_ARRAY);
+    gl.draw_arrays(TRIANGLE_FAN, 0, 4);
+    CHECK(gl.get_error() == INVALID_VALUE);
+    CHECK(untouched(gl));
+    // the colour array holds 3 rgb elements (the 10th float is not a whole 4th)
+    gl.disable_client_state(NORMAL_ARRAY);
+    gl.color_pointer(3, FLOAT, 0, std::span<const float>(colours));
+    gl.enable_client_state(COLOR_ARRAY);
+    gl.draw_arrays(TRIANGLE_FAN, 0, 4);
+    CHECK(gl.get_error() == INVALID_VALUE);
+    CHECK(untouched(gl));
+    // in range: drawn; the last element needs only `size` floats, not a whole stride
+    gl.color_pointer(3, FLOAT, 0, std::span<const float>(colours));
+    gl.draw_arrays(TRIANGLES, 0, 3);
+    CHECK(gl.get_error() == NO_ERROR);
+    CHECK_FALSE(untouched(gl));
+    probe_context strided;
+    make(strided);
+    strided.vertex_pointer(2, FLOAT, 3 * sizeof(float), std::span<const float>(positions.data(), 11)); // 4th: floats 9, 10
+    strided.draw_arrays(TRIANGLE_FAN, 0, 4);
+    CHECK(strided.get_error() == NO_ERROR);
+    strided.vertex_pointer(3, FLOAT, 3 * sizeof(float), std::span<const float>(positions.data(), 11)); // 4th needs 12
+    strided.clear(COLOR_BUFFER_BIT);
+    strided.draw_arrays(TRIANGLE_FAN, 0, 4);
+    CHECK(strided.get_error() == INVALID_VALUE);
+    CHECK(untouched(strided));
+    // span and pointer forms draw the same pixels
+    probe_context a, b;
+    for (probe_context* g : {&a, &b}) {
+        g->enable(LIGHTING);
+        g->enable(LIGHT0);
+        g->enable_client_state(VERTEX_ARRAY);
+    }
+    a.vertex_pointer(3, FLOAT, 0, positions.data());
+    b.vertex_pointer(3, FLOAT, 0, std::span<const float>(positions));
+    const std::uint32_t quad[6] = {0, 1, 2, 0, 2, 3};
+    a.draw_elements(TRIANGLES, 6, UNSIGNED_INT, quad);
+    b.draw_elements(TRIANGLES, std::span<const std::uint32_t>(quad));
+    CHECK(a.read_pixels() == b.read_pixels());
+    CHECK(b.get_error() == NO_ERROR);
 }

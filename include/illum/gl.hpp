@@ -10,7 +10,11 @@
 #include <cstring>
 #include <limits>
 #include <numbers>
+#include <optional>
+#include <span>
 #include <tuple>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <glm/mat3x3.hpp>
@@ -62,6 +66,7 @@ inline constexpr enum_type LIGHTING = 0x0B50;
 inline constexpr enum_type DEPTH_TEST = 0x0B71;
 inline constexpr enum_type NORMALIZE = 0x0BA1;
 inline constexpr enum_type RESCALE_NORMAL = 0x803A;
+inline constexpr enum_type COLOR_MATERIAL = 0x0B57;
 inline constexpr enum_type LIGHT0 = 0x4000;
 inline constexpr enum_type LIGHT1 = 0x4001;
 inline constexpr enum_type LIGHT2 = 0x4002;
@@ -122,6 +127,7 @@ inline constexpr bitfield_type DEPTH_BUFFER_BIT = 0x00000100;
 inline constexpr bitfield_type COLOR_BUFFER_BIT = 0x00004000;
 inline constexpr enum_type VERTEX_ARRAY = 0x8074;
 inline constexpr enum_type NORMAL_ARRAY = 0x8075;
+inline constexpr enum_type COLOR_ARRAY = 0x8076;
 inline constexpr enum_type UNSIGNED_BYTE = 0x1401;
 inline constexpr enum_type UNSIGNED_SHORT = 0x1403;
 inline constexpr enum_type UNSIGNED_INT = 0x1405;
@@ -134,6 +140,8 @@ inline constexpr enum_type CURRENT_NORMAL = 0x0B02;
 inline constexpr enum_type CULL_FACE_MODE = 0x0B45;
 inline constexpr enum_type FRONT_FACE = 0x0B46;
 inline constexpr enum_type SHADE_MODEL = 0x0B54;
+inline constexpr enum_type COLOR_MATERIAL_FACE = 0x0B55;
+inline constexpr enum_type COLOR_MATERIAL_PARAMETER = 0x0B56;
 inline constexpr enum_type DEPTH_CLEAR_VALUE = 0x0B73;
 inline constexpr enum_type DEPTH_FUNC = 0x0B74;
 inline constexpr enum_type MATRIX_MODE = 0x0BA0;
@@ -210,11 +218,30 @@ struct gl_light_state {
     float constant_attenuation = 1, linear_attenuation = 0, quadratic_attenuation = 0;
 };
 
-/// One face's material (Table 2.10 defaults).
+/// One face's material (Table 2.10 defaults). Colours are signed (GL does not clamp them).
 struct gl_material_state {
     glm::vec4 ambient{0.2f, 0.2f, 0.2f, 1}, diffuse{0.8f, 0.8f, 0.8f, 1}, specular{0, 0, 0, 1}, emission{0, 0, 0, 1};
     float shininess = 0;
+    friend bool operator==(const gl_material_state& a, const gl_material_state& b) noexcept {
+        return a.ambient == b.ambient && a.diffuse == b.diffuse && a.specular == b.specular &&
+               a.emission == b.emission && a.shininess == b.shininess;
+    }
 };
+/// The front (0) and back (1) materials, as snapshotted per vertex.
+using gl_material_pair = std::array<gl_material_state, 2>;
+
+/// Componentwise positive part max(c, 0) and negative part max(-c, 0) of a signed colour:
+/// c = positive - negative, both non-negative (so valid for the core's lights and materials).
+inline rgba_f gl_positive_part(const glm::vec4& v) noexcept {
+    return rgba_f{{v.x > 0.f ? v.x : 0.f, v.y > 0.f ? v.y : 0.f, v.z > 0.f ? v.z : 0.f, v.w > 0.f ? v.w : 0.f}};
+}
+inline rgba_f gl_negative_part(const glm::vec4& v) noexcept { return gl_positive_part(-v); }
+/// True when a lit channel (r, g, b) is negative; alpha never enters the lit sums.
+inline bool gl_has_negative_rgb(const glm::vec4& v) noexcept { return v.x < 0.f || v.y < 0.f || v.z < 0.f; }
+inline bool gl_has_negative_rgb(const gl_material_state& m) noexcept {
+    return gl_has_negative_rgb(m.ambient) || gl_has_negative_rgb(m.diffuse) || gl_has_negative_rgb(m.specular) ||
+           gl_has_negative_rgb(m.emission);
+}
 
 /// OpenGL's specular factor (n (.) h)^s, h = normalize(VP + V), with n as given: without
 /// NORMALIZE a scaled modelview leaves |n| != 1 and GL (and Mesa) let n.h exceed 1, unlike
@@ -282,15 +309,21 @@ namespace illum::gl {
 /// `get_error` reads it, and a bad call changing no state.
 /// Rasterization: illum's rasterizer with Mesa llvmpipe's conventions (pixel centres at +0.5,
 /// 8 subpixel bits, bottom-left fill rule in image orientation, perspective-correct colours).
+/// Colours are signed as in GL (negative lights subtract; only the lit result is clamped):
+/// the core lights and materials hold non-negative intensities, so each draw lights with
+/// their positive and negative parts and combines the products (see light_group), one
+/// shader when nothing is negative. materialfv / materialf are allowed between begin and end
+/// (each vertex keeps the material current when it was issued); COLOR_MATERIAL (2.14.3) and
+/// colour arrays are supported.
 /// Departures (documented, deliberate):
-/// - colours given to lightfv / materialfv / light_modelfv must be finite and >= 0 and
-///   positions finite (the library's light and material invariants); otherwise INVALID_VALUE;
-/// - materialfv between begin and end is INVALID_OPERATION (per-vertex material changes are
-///   not supported), as are the other state calls GL forbids there;
+/// - non-finite colours (NaN, Inf) and positions are INVALID_VALUE, so no NaN reaches a pixel;
 /// - a zero spot direction with a cutoff below 180 makes the light contribute nothing;
 /// - lines and points are not rasterized (begin(LINES) etc. draw nothing, no error);
 /// - for lighting the eye-space vertex is taken as (x, y, z) of M v (w assumed 1, as Mesa);
-/// - vertex arrays are read as given: every index must lie inside the caller's arrays.
+/// - array types are FLOAT only (vertex, normal, colour pointers; others INVALID_ENUM).
+/// Extension (safe, not in GL): arrays given as std::span<const float> are bounds-checked at
+/// draw time (an element outside is INVALID_VALUE and nothing is drawn), and draw_elements
+/// takes a span of indices; the raw-pointer forms stay unchecked, as in GL.
 /// Implementation-dependent choices: QUADS follow the provoking-vertex convention (4i-3 under
 /// FIRST_VERTEX_CONVENTION; QUADS_FOLLOW_PROVOKING_VERTEX_CONVENTION reads 1, Mesa says 0);
 /// quad split diagonals as llvmpipe (see assemble()); matrix stacks 32 deep.
@@ -337,7 +370,8 @@ public:
     // ------------------------------------------------------------ capabilities
 
     /// glEnable / glDisable: LIGHTING, LIGHTi, DEPTH_TEST, CULL_FACE, NORMALIZE,
-    /// RESCALE_NORMAL, VERTEX_ARRAY/NORMAL_ARRAY (as enable_client_state). Other caps: INVALID_ENUM.
+    /// RESCALE_NORMAL, COLOR_MATERIAL (enabling it copies the current colour into the selected
+    /// material parameters). Other caps, and the client arrays: INVALID_ENUM.
     void enable(enum_type cap) { set_cap(cap, true); }
     void disable(enum_type cap) { set_cap(cap, false); }
     /// glIsEnabled (INVALID_ENUM and false for unknown caps).
@@ -346,14 +380,14 @@ public:
         record(INVALID_ENUM);
         return false;
     }
-    /// glEnableClientState / glDisableClientState: VERTEX_ARRAY, NORMAL_ARRAY.
+    /// glEnableClientState / glDisableClientState: VERTEX_ARRAY, NORMAL_ARRAY, COLOR_ARRAY.
     void enable_client_state(enum_type array) { set_client_state(array, true); }
     void disable_client_state(enum_type array) { set_client_state(array, false); }
 
     // ------------------------------------------------------------ lights
 
-    /// glLightfv(light, pname, params). AMBIENT/DIFFUSE/SPECULAR: 4 components (finite, >= 0
-    /// here); POSITION: 4 components, transformed by the current modelview; SPOT_DIRECTION:
+    /// glLightfv(light, pname, params). AMBIENT/DIFFUSE/SPECULAR: 4 components, any finite
+    /// values (negative ones subtract light; NaN/Inf: INVALID_VALUE); POSITION: 4 components, transformed by the current modelview; SPOT_DIRECTION:
     /// 3 components, transformed by its upper-left 3x3; the scalar pnames as lightf.
     void lightfv(enum_type light, enum_type pname, const float* params) {
         if (!outside_begin()) return;
@@ -428,7 +462,7 @@ public:
         }
     }
 
-    /// glLightModelfv: LIGHT_MODEL_AMBIENT (4 floats, finite and >= 0 here), or the scalar
+    /// glLightModelfv: LIGHT_MODEL_AMBIENT (4 floats, any finite values), or the scalar
     /// pnames as light_modelf.
     void light_modelfv(enum_type pname, const float* params) {
         if (!outside_begin()) return;
@@ -473,10 +507,12 @@ public:
     // ------------------------------------------------------------ materials
 
     /// glMaterialfv(face, pname, params): face FRONT, BACK or FRONT_AND_BACK; pname AMBIENT,
-    /// DIFFUSE, SPECULAR, EMISSION, AMBIENT_AND_DIFFUSE (4 floats, finite and >= 0 here) or
-    /// SHININESS (1 float in [0, 128]).
+    /// DIFFUSE, SPECULAR, EMISSION, AMBIENT_AND_DIFFUSE (4 floats, any finite values, signed
+    /// as in GL) or SHININESS (1 float in [0, 128]). Allowed between begin and end (GL 2.1
+    /// 2.6.3): the vertices issued after it use the new material. While COLOR_MATERIAL is
+    /// enabled, the parameters it selects follow the current colour and this call leaves them
+    /// unchanged (as Mesa; they "always take the current colour").
     void materialfv(enum_type face, enum_type pname, const float* params) {
-        if (!outside_begin()) return;
         if (face != FRONT && face != BACK && face != FRONT_AND_BACK) return record(INVALID_ENUM);
         if (!params) return record(INVALID_VALUE);
         if (pname == SHININESS) return materialf(face, pname, params[0]);
@@ -488,20 +524,37 @@ public:
         for (int f = 0; f < 2; ++f) {
             if ((f == 0 && face == BACK) || (f == 1 && face == FRONT)) continue;
             detail::gl_material_state& m = materials_[f];
-            if (pname == AMBIENT || pname == AMBIENT_AND_DIFFUSE) m.ambient = c;
-            if (pname == DIFFUSE || pname == AMBIENT_AND_DIFFUSE) m.diffuse = c;
-            if (pname == SPECULAR) m.specular = c;
-            if (pname == EMISSION) m.emission = c;
+            if ((pname == AMBIENT || pname == AMBIENT_AND_DIFFUSE) && !tracks(f, AMBIENT)) m.ambient = c;
+            if ((pname == DIFFUSE || pname == AMBIENT_AND_DIFFUSE) && !tracks(f, DIFFUSE)) m.diffuse = c;
+            if (pname == SPECULAR && !tracks(f, SPECULAR)) m.specular = c;
+            if (pname == EMISSION && !tracks(f, EMISSION)) m.emission = c;
         }
+        material_dirty_ = true;
     }
     /// glMaterialf: only SHININESS (in [0, 128], else INVALID_VALUE); other pnames INVALID_ENUM.
+    /// Allowed between begin and end, like materialfv.
     void materialf(enum_type face, enum_type pname, float value) {
-        if (!outside_begin()) return;
         if (face != FRONT && face != BACK && face != FRONT_AND_BACK) return record(INVALID_ENUM);
         if (pname != SHININESS) return record(INVALID_ENUM);
         if (!(value >= 0.f && value <= 128.f)) return record(INVALID_VALUE);
         if (face != BACK) materials_[0].shininess = value;
         if (face != FRONT) materials_[1].shininess = value;
+        material_dirty_ = true;
+    }
+
+    /// glColorMaterial(face, mode): which material parameter(s) track the current colour while
+    /// COLOR_MATERIAL is enabled (GL 2.1 2.14.3). face FRONT, BACK or FRONT_AND_BACK; mode
+    /// EMISSION, AMBIENT, DIFFUSE, SPECULAR or AMBIENT_AND_DIFFUSE (defaults FRONT_AND_BACK,
+    /// AMBIENT_AND_DIFFUSE); INVALID_ENUM otherwise, INVALID_OPERATION between begin and end.
+    /// While enabled, the newly selected parameters take the current colour at once.
+    void color_material(enum_type face, enum_type mode) {
+        if (!outside_begin()) return;
+        if (face != FRONT && face != BACK && face != FRONT_AND_BACK) return record(INVALID_ENUM);
+        if (mode != EMISSION && mode != AMBIENT && mode != DIFFUSE && mode != SPECULAR && mode != AMBIENT_AND_DIFFUSE)
+            return record(INVALID_ENUM);
+        color_material_face_ = face;
+        color_material_mode_ = mode;
+        if (color_material_) track_colour(materials_, current_colour_);
     }
     /// glGetMaterialfv: face FRONT or BACK.
     void get_materialfv(enum_type face, enum_type pname, float* out) {
@@ -683,16 +736,26 @@ public:
 
     // ------------------------------------------------------------ vertices
 
-    /// glColor4f / glColor3f (alpha 1): the current colour, used when LIGHTING is disabled.
-    void color4f(float r, float g, float b, float a) noexcept { current_colour_ = {r, g, b, a}; }
-    void color3f(float r, float g, float b) noexcept { current_colour_ = {r, g, b, 1}; }
+    /// glColor4f / glColor3f (alpha 1): the current colour (any values; clamped to [0, 1]
+    /// only when it colours an unlit vertex). While COLOR_MATERIAL is enabled the selected
+    /// material parameters take it too, also between begin and end (per-vertex materials).
+    void color4f(float r, float g, float b, float a) {
+        current_colour_ = {r, g, b, a};
+        if (color_material_) track_colour(materials_, current_colour_);
+    }
+    void color3f(float r, float g, float b) { color4f(r, g, b, 1); }
     /// glNormal3f: the current normal (object space).
     void normal3f(float x, float y, float z) noexcept { current_normal_ = {x, y, z}; }
-    /// glVertex2f/3f/4f: a vertex of the primitive being built, with the current normal and
-    /// colour. Outside begin/end GL leaves the effect undefined; here it is ignored.
+    /// glVertex2f/3f/4f: a vertex of the primitive being built, with the current normal,
+    /// colour and material. Outside begin/end GL leaves the effect undefined; here it is ignored.
     void vertex4f(float x, float y, float z, float w) {
         if (!in_begin_) return;
-        batch_.push_back({glm::vec4(x, y, z, w), current_normal_, current_colour_});
+        if (material_dirty_) {
+            if (batch_materials_.back() != materials_) batch_materials_.push_back(materials_);
+            material_dirty_ = false;
+        }
+        batch_.push_back({glm::vec4(x, y, z, w), current_normal_, current_colour_,
+                          std::uint32_t(batch_materials_.size() - 1)});
     }
     void vertex3f(float x, float y, float z) { vertex4f(x, y, z, 1); }
     void vertex2f(float x, float y) { vertex4f(x, y, 0, 1); }
@@ -705,50 +768,88 @@ public:
         in_begin_ = true;
         begin_mode_ = mode;
         batch_.clear();
+        batch_materials_.assign(1, materials_);
+        material_dirty_ = false;
     }
-    /// glEnd: draws the primitive(s) built since begin (INVALID_OPERATION without begin).
+    /// glEnd: draws the primitive(s) built since begin (INVALID_OPERATION without begin). The
+    /// material last set inside stays the current material.
     void end() {
         if (!in_begin_) return record(INVALID_OPERATION);
         in_begin_ = false;
         std::vector<std::uint32_t> order(batch_.size());
         for (std::size_t i = 0; i < order.size(); ++i) order[i] = std::uint32_t(i);
-        draw(begin_mode_, batch_, order);
+        draw(begin_mode_, batch_, order, batch_materials_);
     }
 
     /// glVertexPointer: size 2, 3 or 4 (INVALID_VALUE), type FLOAT (INVALID_ENUM), stride >= 0
-    /// bytes (0 = tightly packed). The pointer is read at draw time.
+    /// bytes (0 = tightly packed). The pointer is read at draw time, unchecked as in GL: every
+    /// referenced element must lie inside the caller's array (use the span overload to check).
     void vertex_pointer(int size, enum_type type, int stride, const void* pointer) {
         if (!outside_begin()) return;
         if (size < 2 || size > 4 || stride < 0) return record(INVALID_VALUE);
         if (type != FLOAT) return record(INVALID_ENUM);
-        vertex_array_ = {size, stride == 0 ? int(size * sizeof(float)) : stride, static_cast<const unsigned char*>(pointer)};
+        vertex_array_ = make_source(size, stride, pointer);
     }
-    /// glNormalPointer: type FLOAT, stride >= 0 bytes.
+    /// glNormalPointer: type FLOAT, stride >= 0 bytes; unchecked as in GL.
     void normal_pointer(enum_type type, int stride, const void* pointer) {
         if (!outside_begin()) return;
         if (stride < 0) return record(INVALID_VALUE);
         if (type != FLOAT) return record(INVALID_ENUM);
-        normal_array_ = {3, stride == 0 ? int(3 * sizeof(float)) : stride, static_cast<const unsigned char*>(pointer)};
+        normal_array_ = make_source(3, stride, pointer);
+    }
+    /// glColorPointer: size 3 or 4 (INVALID_VALUE; size 3 reads alpha 1), type FLOAT
+    /// (INVALID_ENUM; GL's integer types are not supported), stride >= 0 bytes; unchecked as in
+    /// GL. With COLOR_ARRAY enabled each vertex's colour is its array element: the unlit colour,
+    /// and under COLOR_MATERIAL the value of the tracked material parameter(s) at that vertex.
+    void color_pointer(int size, enum_type type, int stride, const void* pointer) {
+        if (!outside_begin()) return;
+        if (size < 3 || size > 4 || stride < 0) return record(INVALID_VALUE);
+        if (type != FLOAT) return record(INVALID_ENUM);
+        color_array_ = make_source(size, stride, pointer);
+    }
+    /// Checked arrays (a safe extension, not in GL): as the pointer forms, but the array is
+    /// `data`; draw_arrays / draw_elements then verify that every referenced element (stride
+    /// bytes apart, `size` floats each) lies inside it, and otherwise record INVALID_VALUE and
+    /// draw nothing. The span must outlive the draws that read it, as a GL pointer must.
+    void vertex_pointer(int size, enum_type type, int stride, std::span<const float> data) {
+        if (!outside_begin()) return;
+        if (size < 2 || size > 4 || stride < 0) return record(INVALID_VALUE);
+        if (type != FLOAT) return record(INVALID_ENUM);
+        vertex_array_ = make_source(size, stride, data.data(), data.size());
+    }
+    void normal_pointer(enum_type type, int stride, std::span<const float> data) {
+        if (!outside_begin()) return;
+        if (stride < 0) return record(INVALID_VALUE);
+        if (type != FLOAT) return record(INVALID_ENUM);
+        normal_array_ = make_source(3, stride, data.data(), data.size());
+    }
+    void color_pointer(int size, enum_type type, int stride, std::span<const float> data) {
+        if (!outside_begin()) return;
+        if (size < 3 || size > 4 || stride < 0) return record(INVALID_VALUE);
+        if (type != FLOAT) return record(INVALID_ENUM);
+        color_array_ = make_source(size, stride, data.data(), data.size());
     }
     /// glDrawArrays: vertices first .. first+count-1 of the enabled arrays. INVALID_VALUE for
-    /// count < 0 or first < 0, INVALID_ENUM for a bad mode. Nothing is drawn without VERTEX_ARRAY.
+    /// count < 0 or first < 0 (or an element outside a checked array), INVALID_ENUM for a bad
+    /// mode. Nothing is drawn without VERTEX_ARRAY.
     void draw_arrays(enum_type mode, int first, int count) {
         if (!outside_begin()) return;
         if (mode > POLYGON) return record(INVALID_ENUM);
         if (count < 0 || first < 0) return record(INVALID_VALUE);
-        if (!vertex_array_enabled_ || !vertex_array_.data || count == 0) return;
+        if (!vertex_array_enabled_ || count == 0) return;
         std::vector<std::uint32_t> order(static_cast<std::size_t>(count));
-        for (int i = 0; i < count; ++i) order[std::size_t(i)] = std::uint32_t(first + i);
+        for (int i = 0; i < count; ++i) order[std::size_t(i)] = std::uint32_t(first) + std::uint32_t(i);
         draw_indexed(mode, order);
     }
     /// glDrawElements: `count` indices of `type` UNSIGNED_INT or UNSIGNED_SHORT (UNSIGNED_BYTE
-    /// too) read from `indices`. INVALID_ENUM for a bad mode or type, INVALID_VALUE for count < 0.
+    /// too) read from `indices` (unchecked, as GL). INVALID_ENUM for a bad mode or type,
+    /// INVALID_VALUE for count < 0 or an index outside a checked array.
     void draw_elements(enum_type mode, int count, enum_type type, const void* indices) {
         if (!outside_begin()) return;
         if (mode > POLYGON) return record(INVALID_ENUM);
         if (type != UNSIGNED_INT && type != UNSIGNED_SHORT && type != UNSIGNED_BYTE) return record(INVALID_ENUM);
         if (count < 0) return record(INVALID_VALUE);
-        if (!vertex_array_enabled_ || !vertex_array_.data || count == 0 || !indices) return;
+        if (!vertex_array_enabled_ || count == 0 || !indices) return;
         std::vector<std::uint32_t> order(static_cast<std::size_t>(count));
         for (int i = 0; i < count; ++i) {
             if (type == UNSIGNED_INT) order[std::size_t(i)] = static_cast<const std::uint32_t*>(indices)[i];
@@ -757,6 +858,11 @@ public:
         }
         draw_indexed(mode, order);
     }
+    /// draw_elements over a span of indices (extension): count and type from the span; the
+    /// indices are checked against checked arrays as above.
+    void draw_elements(enum_type mode, std::span<const std::uint32_t> indices) { draw_span(mode, indices); }
+    void draw_elements(enum_type mode, std::span<const std::uint16_t> indices) { draw_span(mode, indices); }
+    void draw_elements(enum_type mode, std::span<const std::uint8_t> indices) { draw_span(mode, indices); }
 
     // ------------------------------------------------------------ read back and queries
 
@@ -806,6 +912,8 @@ public:
         case LIGHT_MODEL_LOCAL_VIEWER: *out = local_viewer_; return;
         case LIGHT_MODEL_TWO_SIDE: *out = two_side_; return;
         case LIGHT_MODEL_COLOR_CONTROL: *out = int(color_control_); return;
+        case COLOR_MATERIAL_FACE: *out = int(color_material_face_); return;
+        case COLOR_MATERIAL_PARAMETER: *out = int(color_material_mode_); return;
         case VIEWPORT:
             out[0] = viewport_[0]; out[1] = viewport_[1]; out[2] = viewport_[2]; out[3] = viewport_[3];
             return;
@@ -833,11 +941,67 @@ private:
         glm::vec4 position;
         glm::vec3 normal;
         glm::vec4 colour;
+        std::uint32_t material = 0; // index into the draw's material snapshots
     };
+    /// A client array: `size` floats per element, `stride` bytes apart. `checked` arrays were
+    /// given as a span of `floats` floats and are bounds-checked at draw time.
     struct array_source {
         int size = 0, stride = 0;
         const unsigned char* data = nullptr;
+        bool checked = false;
+        std::size_t floats = 0;
+
+        /// True when element `index` lies inside the array (always for unchecked arrays).
+        bool holds(std::uint32_t index) const noexcept {
+            if (!checked) return true;
+            const std::uint64_t end = std::uint64_t(index) * std::uint64_t(stride) + std::uint64_t(size) * sizeof(float);
+            return end <= std::uint64_t(floats) * sizeof(float);
+        }
+        /// Element `index` (memcpy: a stride need not keep floats aligned).
+        void read(std::uint32_t index, float* out) const noexcept {
+            std::memcpy(out, data + std::size_t(index) * std::size_t(stride), std::size_t(size) * sizeof(float));
+        }
     };
+    static array_source make_source(int size, int stride, const void* pointer) noexcept {
+        return {size, stride == 0 ? int(std::size_t(size) * sizeof(float)) : stride, static_cast<const unsigned char*>(pointer),
+                false, 0};
+    }
+    static array_source make_source(int size, int stride, const float* data, std::size_t floats) noexcept {
+        array_source a = make_source(size, stride, data);
+        a.checked = true;
+        a.floats = floats;
+        return a;
+    }
+
+    /// True when COLOR_MATERIAL is enabled and makes face f's parameter `which` (AMBIENT,
+    /// DIFFUSE, SPECULAR or EMISSION) track the current colour.
+    bool tracks(int f, enum_type which) const noexcept {
+        if (!color_material_) return false;
+        if ((f == 0 && color_material_face_ == BACK) || (f == 1 && color_material_face_ == FRONT)) return false;
+        return color_material_mode_ == which ||
+               (color_material_mode_ == AMBIENT_AND_DIFFUSE && (which == AMBIENT || which == DIFFUSE));
+    }
+    /// Sets the parameters selected by color_material to `c` in `m` (GL 2.1 2.14.3).
+    void track_colour(detail::gl_material_pair& m, const glm::vec4& c) noexcept {
+        for (int f = 0; f < 2; ++f) {
+            if ((f == 0 && color_material_face_ == BACK) || (f == 1 && color_material_face_ == FRONT)) continue;
+            switch (color_material_mode_) {
+            case EMISSION: m[std::size_t(f)].emission = c; break;
+            case AMBIENT: m[std::size_t(f)].ambient = c; break;
+            case DIFFUSE: m[std::size_t(f)].diffuse = c; break;
+            case SPECULAR: m[std::size_t(f)].specular = c; break;
+            default: m[std::size_t(f)].ambient = c; m[std::size_t(f)].diffuse = c; break;
+            }
+        }
+        if (&m == &materials_) material_dirty_ = true;
+    }
+    template <class Index>
+    void draw_span(enum_type mode, std::span<const Index> indices) {
+        if (!outside_begin()) return;
+        if (mode > POLYGON) return record(INVALID_ENUM);
+        if (!vertex_array_enabled_ || indices.empty()) return;
+        draw_indexed(mode, std::vector<std::uint32_t>(indices.begin(), indices.end()));
+    }
 
     void record(enum_type e) noexcept {
         if (error_ == NO_ERROR) error_ = e;
@@ -847,11 +1011,9 @@ private:
         if (in_begin_) record(INVALID_OPERATION);
         return !in_begin_;
     }
-    static bool colour_ok(const float* v) noexcept {
-        for (int i = 0; i < 4; ++i)
-            if (!(v[i] >= 0.f) || !illum::detail::is_finite(v[i])) return false;
-        return true;
-    }
+    /// Colours are signed in GL; only non-finite values are refused (a departure, so that no
+    /// NaN can reach a pixel).
+    static bool colour_ok(const float* v) noexcept { return illum::detail::gl_finite4(v, 4); }
     detail::gl_light_state* light_at(enum_type light) noexcept {
         if (light < LIGHT0 || light - LIGHT0 >= MaxLights) return nullptr;
         return &lights_[light - LIGHT0];
@@ -863,8 +1025,10 @@ private:
         case CULL_FACE: return &cull_enabled_;
         case NORMALIZE: return &normalize_;
         case RESCALE_NORMAL: return &rescale_normal_;
+        case COLOR_MATERIAL: return &color_material_;
         case VERTEX_ARRAY: return &vertex_array_enabled_;
         case NORMAL_ARRAY: return &normal_array_enabled_;
+        case COLOR_ARRAY: return &color_array_enabled_;
         default:
             if (cap >= LIGHT0 && cap - LIGHT0 < MaxLights) return &light_enabled_[cap - LIGHT0];
             return nullptr;
@@ -872,13 +1036,17 @@ private:
     }
     void set_cap(enum_type cap, bool on) {
         if (!outside_begin()) return;
-        bool* flag = cap == VERTEX_ARRAY || cap == NORMAL_ARRAY ? nullptr : cap_flag(cap); // client state
-        if (flag) *flag = on;
-        else record(INVALID_ENUM);
+        const bool client = cap == VERTEX_ARRAY || cap == NORMAL_ARRAY || cap == COLOR_ARRAY;
+        bool* flag = client ? nullptr : cap_flag(cap);
+        if (!flag) return record(INVALID_ENUM);
+        *flag = on;
+        // enabling COLOR_MATERIAL makes the selected parameters take the current colour now
+        if (cap == COLOR_MATERIAL && on) track_colour(materials_, current_colour_);
     }
     void set_client_state(enum_type array, bool on) {
         if (array == VERTEX_ARRAY) vertex_array_enabled_ = on;
         else if (array == NORMAL_ARRAY) normal_array_enabled_ = on;
+        else if (array == COLOR_ARRAY) color_array_enabled_ = on;
         else record(INVALID_ENUM);
     }
     std::vector<glm::mat4>& stack() noexcept { return matrix_mode_ == MODELVIEW ? modelview_ : projection_; }
@@ -896,36 +1064,70 @@ private:
         std::vector<std::uint32_t> unique(order);
         std::sort(unique.begin(), unique.end());
         unique.erase(std::unique(unique.begin(), unique.end()), unique.end());
+        const bool normals = normal_array_enabled_, colours = color_array_enabled_;
+        // checked (span) arrays: the largest referenced element must lie inside each array read
+        const std::uint32_t last = unique.back();
+        if (!vertex_array_.holds(last) || (normals && !normal_array_.holds(last)) || (colours && !color_array_.holds(last)))
+            return record(INVALID_VALUE);
+        if (!vertex_array_.data) return;
+        const bool read_normals = normals && normal_array_.data, read_colours = colours && color_array_.data;
         std::vector<vertex_in> verts(unique.size());
+        std::vector<detail::gl_material_pair> mats(1, materials_);
         for (std::size_t i = 0; i < unique.size(); ++i) {
-            const auto* p = reinterpret_cast<const float*>(vertex_array_.data + std::size_t(unique[i]) * std::size_t(vertex_array_.stride));
-            glm::vec4 pos(p[0], p[1], 0, 1);
-            if (vertex_array_.size >= 3) pos.z = p[2];
-            if (vertex_array_.size == 4) pos.w = p[3];
+            float p[4] = {0, 0, 0, 1};
+            vertex_array_.read(unique[i], p);
             glm::vec3 n = current_normal_;
-            if (normal_array_enabled_ && normal_array_.data) {
-                const auto* q = reinterpret_cast<const float*>(normal_array_.data + std::size_t(unique[i]) * std::size_t(normal_array_.stride));
-                n = glm::vec3(q[0], q[1], q[2]);
+            if (read_normals) normal_array_.read(unique[i], &n.x);
+            glm::vec4 c = current_colour_;
+            if (read_colours) {
+                c.w = 1;
+                color_array_.read(unique[i], &c.x);
             }
-            verts[i] = {pos, n, current_colour_};
+            std::uint32_t m = 0;
+            if (read_colours && color_material_) {
+                // the tracked parameters take this vertex's colour (consecutive equal ones shared)
+                detail::gl_material_pair pair = materials_;
+                track_colour(pair, c);
+                if (pair != mats.back()) mats.push_back(pair);
+                m = std::uint32_t(mats.size() - 1);
+            }
+            verts[i] = {glm::vec4(p[0], p[1], p[2], p[3]), n, c, m};
         }
         std::vector<std::uint32_t> seq(order.size());
         for (std::size_t i = 0; i < seq.size(); ++i)
             seq[i] = std::uint32_t(std::lower_bound(unique.begin(), unique.end(), order[i]) - unique.begin());
-        draw(mode, verts, seq);
-        // GL: after DrawArrays with the normal array enabled, the current normal is undefined; left unchanged here.
+        draw(mode, verts, seq, mats);
+        // GL: after a draw with the normal or colour array enabled, the current normal / colour
+        // (and the colour-tracked material) are undefined; left unchanged here.
     }
 
-    /// Builds the library's light set for this draw, in eye space. A directional light with a
-    /// cutoff below 180 gets its spot factor (constant over the scene: VP is the same
-    /// everywhere) folded into its intensities; the specification, and Mesa, apply spot to
-    /// every light.
-    detail::gl_light_set build_lights() const {
-        detail::gl_light_set set{ambient_light<rgba_f>(detail::gl_colour(scene_ambient_)), {}, {}};
+    /// True when the scene ambient or an enabled light has a negative colour channel, i.e.
+    /// when the negative light set L- of light_vertices is not empty.
+    bool lights_have_negative() const noexcept {
+        if (detail::gl_has_negative_rgb(scene_ambient_)) return true;
+        for (std::size_t i = 0; i < MaxLights; ++i)
+            if (light_enabled_[i] && (detail::gl_has_negative_rgb(lights_[i].ambient) ||
+                                      detail::gl_has_negative_rgb(lights_[i].diffuse) ||
+                                      detail::gl_has_negative_rgb(lights_[i].specular)))
+                return true;
+        return false;
+    }
+
+    /// Builds the library's light set for this draw, in eye space, from the positive parts of
+    /// the signed GL colours (`negative` false: L+) or their negative parts (true: L-), so
+    /// every intensity is >= 0 as the core lights require and L = L+ - L-. A directional
+    /// light with a cutoff below 180 gets its spot factor (constant over the scene: VP is the
+    /// same everywhere) folded into its intensities; the specification, and Mesa, apply spot
+    /// to every light.
+    detail::gl_light_set build_lights(bool negative) const {
+        const auto part = [negative](const glm::vec4& c) {
+            return negative ? detail::gl_negative_part(c) : detail::gl_positive_part(c);
+        };
+        detail::gl_light_set set{ambient_light<rgba_f>(part(scene_ambient_)), {}, {}};
         for (std::size_t i = 0; i < MaxLights; ++i) {
             if (!light_enabled_[i]) continue;
             const detail::gl_light_state& l = lights_[i];
-            const rgba_f a = detail::gl_colour(l.ambient), d = detail::gl_colour(l.diffuse), s = detail::gl_colour(l.specular);
+            const rgba_f a = part(l.ambient), d = part(l.diffuse), s = part(l.specular);
             const glm::vec3 dir = l.spot_direction;
             const bool has_dir = glm::dot(dir, dir) > 0.f;
             if (l.spot_cutoff != 180.f && !has_dir) continue; // undefined normalization: contributes nothing
@@ -945,10 +1147,13 @@ private:
                     const double cosc = double(float(std::cos(double(l.spot_cutoff) * std::numbers::pi / 180.0)));
                     factor *= cosang >= cosc ? std::pow(cosang > 0.0 ? cosang : 0.0, double(l.spot_exponent)) : 0.0;
                 }
+                // factor >= 0; the product saturates at +-FLT_MAX (the parts are >= 0, but the
+                // clamp is symmetric so a signed colour would be handled as well)
                 const auto scaled = [factor](rgba_f c) {
+                    constexpr double big = double(std::numeric_limits<float>::max());
                     for (std::size_t k = 0; k + 1 < 4; ++k) {
                         const double v = double(c[k]) * factor;
-                        c[k] = v < double(std::numeric_limits<float>::max()) ? float(v) : std::numeric_limits<float>::max();
+                        c[k] = float(v < big ? (v > -big ? v : -big) : big);
                     }
                     return c;
                 };
@@ -965,10 +1170,14 @@ private:
         return set;
     }
 
-    material<rgba_f> build_material(int face) const {
-        const detail::gl_material_state& m = materials_[face];
-        return material<rgba_f>(detail::gl_colour(m.ambient), detail::gl_colour(m.diffuse),
-                                detail::gl_colour(m.specular), m.shininess, detail::gl_colour(m.emission));
+    /// The core material of one part of a signed GL material: positive parts (m+) or negative
+    /// parts (m-), with or without the emission (emission is counted in the L+ products only).
+    static material<rgba_f> part_material(const detail::gl_material_state& m, bool negative, bool with_emission) {
+        const auto part = [negative](const glm::vec4& c) {
+            return negative ? detail::gl_negative_part(c) : detail::gl_positive_part(c);
+        };
+        return material<rgba_f>(part(m.ambient), part(m.diffuse), part(m.specular), m.shininess,
+                                with_emission ? part(m.emission) : rgba_f::zero());
     }
 
     /// GL's lit colour from the two sums: SINGLE_COLOR clamps c_pri + c_sec; SEPARATE
@@ -984,21 +1193,78 @@ private:
         return detail::gl_clamp01(c);
     }
 
+    /// The light sets of one draw: L+ always, L- only when some light colour is negative.
+    struct signed_lights {
+        detail::gl_light_set positive;
+        detail::gl_light_set negative;
+        bool has_negative = false;
+    };
+
+    /// Lights the vertices `ids` (all sharing material `m`, one face) with normals `sign` * n
+    /// into out[id].c[face]. GL's sum is linear in e and bilinear in (material colour, light
+    /// colour) per term, so with m = m+ - m- and L = L+ - L- (componentwise parts, each >= 0):
+    ///   shade(m, L) = S(m+, L+) - S(m-, L+) + S(m-, L-) - S(m+, L-),
+    /// each S a core shader over non-negative objects. Emission is e+ in S(m+, L+) and e- in
+    /// S(m-, L+) (so e counts once) and absent from the L- products; the scene ambient is a
+    /// light of the sets, split likewise. A product whose parts are zero is not evaluated, so
+    /// a non-negative scene costs one shader. The primary alpha is m's diffuse alpha, set
+    /// after the sums; the SINGLE / SEPARATE clamps act on the signed sums (combine).
     template <class ViewerT>
-    void light_vertices(const std::vector<glm::vec3>& eye, const std::vector<glm::vec3>& normals,
-                        std::vector<detail::gl_varying>& out) const {
-        const detail::gl_light_set lights = build_lights();
-        const auto front = make_shader(build_material(0), lights, detail::gl_blinn_phong{}, ViewerT{});
-        const bool separate = color_control_ == SEPARATE_SPECULAR_COLOR;
-        for (std::size_t i = 0; i < eye.size(); ++i) {
-            const rgba_f c = combine(front.shade_parts(eye[i], normals[i]), separate);
-            out[i].c[0] = c;
-            out[i].c[1] = c;
+    void light_group(const signed_lights& lights, const detail::gl_material_state& m, std::span<const std::uint32_t> ids,
+                     const std::vector<glm::vec3>& eye, const std::vector<glm::vec3>& normals, float sign, int face,
+                     std::vector<detail::gl_varying>& out) const {
+        using shader_type = decltype(make_shader(std::declval<material<rgba_f>>(), lights.positive,
+                                                 detail::gl_blinn_phong{}, ViewerT{}));
+        const bool material_negative = detail::gl_has_negative_rgb(m);
+        const shader_type pp = make_shader(part_material(m, false, true), lights.positive, detail::gl_blinn_phong{}, ViewerT{});
+        std::optional<shader_type> np, pn, nn;
+        if (material_negative)
+            np.emplace(make_shader(part_material(m, true, true), lights.positive, detail::gl_blinn_phong{}, ViewerT{}));
+        if (lights.has_negative) {
+            pn.emplace(make_shader(part_material(m, false, false), lights.negative, detail::gl_blinn_phong{}, ViewerT{}));
+            if (material_negative)
+                nn.emplace(make_shader(part_material(m, true, false), lights.negative, detail::gl_blinn_phong{}, ViewerT{}));
         }
-        if (two_side_) {
-            const auto back = make_shader(build_material(1), lights, detail::gl_blinn_phong{}, ViewerT{});
-            for (std::size_t i = 0; i < eye.size(); ++i)
-                out[i].c[1] = combine(back.shade_parts(eye[i], -normals[i]), separate);
+        const bool separate = color_control_ == SEPARATE_SPECULAR_COLOR;
+        const float alpha = m.diffuse.w;
+        for (const std::uint32_t i : ids) {
+            const glm::vec3 n = normals[i] * sign;
+            lit_color<rgba_f> parts = pp.shade_parts(eye[i], n);
+            const auto subtract = [&](const shader_type& sh, float s) {
+                const lit_color<rgba_f> q = sh.shade_parts(eye[i], n);
+                parts.primary += q.primary * s;
+                parts.secondary += q.secondary * s;
+            };
+            if (np) subtract(*np, -1.f);
+            if (pn) subtract(*pn, -1.f);
+            if (nn) subtract(*nn, 1.f);
+            parts.primary[3] = alpha;
+            parts.secondary[3] = 0.f;
+            out[i].c[face] = combine(parts, separate);
+        }
+    }
+
+    /// Lights every vertex with the material it carries (`mats[v.material]`): vertices are
+    /// grouped by material, one set of shaders per distinct material of the draw.
+    template <class ViewerT>
+    void light_vertices(const std::vector<vertex_in>& verts, const std::vector<detail::gl_material_pair>& mats,
+                        const std::vector<glm::vec3>& eye, const std::vector<glm::vec3>& normals,
+                        std::vector<detail::gl_varying>& out) const {
+        signed_lights lights{build_lights(false), {}, lights_have_negative()};
+        if (lights.has_negative) lights.negative = build_lights(true);
+        // vertex ids ordered by material (counting sort), so each material is bound once
+        std::vector<std::uint32_t> start(mats.size() + 1, 0), ids(verts.size());
+        for (const vertex_in& v : verts) ++start[v.material + 1];
+        for (std::size_t k = 1; k < start.size(); ++k) start[k] += start[k - 1];
+        std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+        for (std::size_t i = 0; i < verts.size(); ++i) ids[fill[verts[i].material]++] = std::uint32_t(i);
+        for (std::size_t k = 0; k < mats.size(); ++k) {
+            if (start[k] == start[k + 1]) continue;
+            const std::span<const std::uint32_t> group(ids.data() + start[k], start[k + 1] - start[k]);
+            light_group<ViewerT>(lights, mats[k][0], group, eye, normals, 1.f, 0, out);
+            if (two_side_) light_group<ViewerT>(lights, mats[k][1], group, eye, normals, -1.f, 1, out);
+            else
+                for (const std::uint32_t i : group) out[i].c[1] = out[i].c[0];
         }
     }
 
@@ -1036,7 +1302,8 @@ private:
     }
 
     /// Transforms and lights `verts`, then assembles triangles from `order` per `mode`.
-    void draw(enum_type mode, const std::vector<vertex_in>& verts, const std::vector<std::uint32_t>& order) {
+    void draw(enum_type mode, const std::vector<vertex_in>& verts, const std::vector<std::uint32_t>& order,
+              const std::vector<detail::gl_material_pair>& mats) {
         if (mode < TRIANGLES || verts.empty() || order.size() < 3) return;
         const std::size_t n = verts.size();
         const glm::mat4& mv = modelview_.back();
@@ -1063,8 +1330,8 @@ private:
             for (glm::vec3& nrm : normals) nrm *= rescale;
         std::vector<detail::gl_varying> colours(n);
         if (lighting_) {
-            if (local_viewer_) light_vertices<local_viewer>(eye, normals, colours);
-            else light_vertices<infinite_viewer>(eye, normals, colours);
+            if (local_viewer_) light_vertices<local_viewer>(verts, mats, eye, normals, colours);
+            else light_vertices<infinite_viewer>(verts, mats, eye, normals, colours);
         } else {
             for (std::size_t i = 0; i < n; ++i) {
                 const rgba_f c = detail::gl_clamp01(detail::gl_colour(verts[i].colour));
@@ -1183,16 +1450,20 @@ private:
     bool in_begin_ = false;
     enum_type begin_mode_ = TRIANGLES;
     std::vector<vertex_in> batch_;
+    std::vector<detail::gl_material_pair> batch_materials_; // materials of the batch, indexed by vertex_in::material
+    bool material_dirty_ = false; // materials_ changed since the last snapshot
     bool quad_split_13_ = false; // per draw call, see assemble()
 
     bool lighting_ = false, depth_test_ = false, cull_enabled_ = false, normalize_ = false, rescale_normal_ = false;
-    bool vertex_array_enabled_ = false, normal_array_enabled_ = false;
+    bool vertex_array_enabled_ = false, normal_array_enabled_ = false, color_array_enabled_ = false;
+    bool color_material_ = false;
+    enum_type color_material_face_ = FRONT_AND_BACK, color_material_mode_ = AMBIENT_AND_DIFFUSE;
     std::array<bool, MaxLights> light_enabled_{};
     std::array<detail::gl_light_state, MaxLights> lights_{};
     glm::vec4 scene_ambient_{0.2f, 0.2f, 0.2f, 1};
     bool local_viewer_ = false, two_side_ = false;
     enum_type color_control_ = SINGLE_COLOR;
-    std::array<detail::gl_material_state, 2> materials_{};
+    detail::gl_material_pair materials_{};
 
     enum_type shade_model_ = SMOOTH, provoking_ = LAST_VERTEX_CONVENTION, front_face_ = CCW, cull_face_ = BACK;
     enum_type depth_func_ = LESS, matrix_mode_ = MODELVIEW;
@@ -1203,7 +1474,7 @@ private:
 
     glm::vec4 current_colour_{1, 1, 1, 1};
     glm::vec3 current_normal_{0, 0, 1};
-    array_source vertex_array_, normal_array_;
+    array_source vertex_array_, normal_array_, color_array_;
 
     image<rgba_f> colour_;
     image<float> depth_;
