@@ -1,4 +1,4 @@
-// Random-scene stress test: thousands of seeded random valid scenes (generated and degenerate/huge meshes, transforms, lights, materials, every interpolator and overflow policy) rendered by illum::renderer in float and double, checking guards, NaN/range rules and float-vs-double agreement.
+// Random-scene stress test: thousands of seeded random valid scenes (generated and degenerate/huge meshes, transforms, lights, materials, every interpolator and overflow policy) rendered by illum::renderer in float and double, checking guards, NaN/range rules, float-vs-double agreement, and that tiled execution and SIMD fragments reproduce the sequential scalar frame bit for bit.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -9,12 +9,14 @@
 #include <span>
 #include <string>
 #include <tuple>
+#include <type_traits>
 #include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <illum/mesh_generators.hpp>
 #include <illum/renderer.hpp>
+#include <illum/simd_raster.hpp>
 
 namespace {
 
@@ -39,6 +41,7 @@ struct scene_desc {
     float ka[3]{}, kd[3]{}, ks[3]{}, ke[3]{}, shininess = 0;
     std::vector<light_desc> lights;
     int interpolator = 0, overflow = 0;
+    int tile = 8; // tile edge (pixels) of the tiled re-render
 };
 
 struct rng {
@@ -153,6 +156,7 @@ scene_desc random_scene(rng& r) {
     }
     s.interpolator = r.integer(0, 2);
     s.overflow = r.integer(0, 2);
+    s.tile = r.integer(1, 48);
     return s;
 }
 
@@ -204,13 +208,17 @@ template <Colour C>
 C unwritten_colour() { return C::gray_level(typename C::value_type(-1)); }
 constexpr float guard_depth = -2.5f;
 
-template <Colour C, class Interp, class Overflow>
+template <Colour C, class Interp, class Overflow, class Exec, class Fragments>
 frame<C> render(const scene_desc& s) {
     const light_lists<C> lists(s);
     const auto lights = std::tuple{std::span(lists.ambient), std::span(lists.directional), std::span(lists.point),
                                    std::span(lists.spot)};
     using lights_type = std::remove_const_t<decltype(lights)>;
-    renderer<C, Interp, blinn_phong, lights_type, Overflow> r(lights);
+    Exec exec{};
+    if constexpr (std::is_same_v<Exec, tiled_execution>) exec = tiled_execution{2, s.tile};
+    renderer<C, Interp, blinn_phong, lights_type, Overflow, infinite_viewer, exact_math, perspective_correct, depth_less,
+             Exec, Fragments>
+        r(lights, blinn_phong{}, infinite_viewer{}, exact_math{}, Overflow{}, Interp{}, exec);
     r.options() = s.options;
 
     frame<C> f;
@@ -240,13 +248,14 @@ frame<C> render(const scene_desc& s) {
     return f;
 }
 
-template <Colour C>
+/// Renders `s` with its interpolator and overflow policy, executed by Exec with Fragments.
+template <Colour C, class Exec = sequential_execution, class Fragments = scalar_fragments>
 frame<C> render_any(const scene_desc& s) {
     const auto by_overflow = [&]<class Interp>() {
         switch (s.overflow) {
-        case 0: return render<C, Interp, clamp_overflow>(s);
-        case 1: return render<C, Interp, keep_hdr>(s);
-        default: return render<C, Interp, divide_by_peak>(s);
+        case 0: return render<C, Interp, clamp_overflow, Exec, Fragments>(s);
+        case 1: return render<C, Interp, keep_hdr, Exec, Fragments>(s);
+        default: return render<C, Interp, divide_by_peak, Exec, Fragments>(s);
         }
     };
     switch (s.interpolator) {
@@ -282,6 +291,14 @@ std::string frame_violation(const frame<C>& f, int overflow) {
     return {};
 }
 
+/// True when two frames hold the same bits everywhere (guards included) and the same coverage.
+template <Colour C>
+bool same_frame(const frame<C>& a, const frame<C>& b) {
+    return a.covered == b.covered && a.colour.size() == b.colour.size() &&
+           std::memcmp(a.colour.data(), b.colour.data(), a.colour.size() * sizeof(C)) == 0 &&
+           std::memcmp(a.depth.data(), b.depth.data(), a.depth.size() * sizeof(float)) == 0;
+}
+
 } // namespace
 
 TEST_CASE("stress: the frame checker detects guard writes, NaN and out-of-range pixels", "[stress]") {
@@ -313,6 +330,17 @@ TEST_CASE("stress: the frame checker detects guard writes, NaN and out-of-range 
     broken = f;
     broken.depth[f.index(0, 0)] = 2.f;
     CHECK(frame_violation(broken, 0).find("depth") != std::string::npos);
+    // the bit-for-bit comparison sees one ulp of colour or depth and one coverage flag
+    CHECK(same_frame(f, f));
+    broken = f;
+    broken.colour[f.index(1, 0)][1] = std::nextafter(0.5f, 1.f);
+    CHECK_FALSE(same_frame(f, broken));
+    broken = f;
+    broken.depth[f.index(0, 0)] = std::nextafter(0.5f, 0.f);
+    CHECK_FALSE(same_frame(f, broken));
+    broken = f;
+    broken.covered[f.index(0, 0)] = false;
+    CHECK_FALSE(same_frame(f, broken));
 }
 
 // Float vs double tolerance. Both renders use the same float geometry (positions, matrices,
@@ -331,7 +359,7 @@ TEST_CASE("stress: thousands of random scenes in float and double", "[stress]") 
     constexpr int scenes = 6000;
     constexpr double tolerance = 8e-3;
     rng r{std::mt19937(20261213u)};
-    std::size_t compared = 0, outliers = 0, frames_with_pixels = 0, coverage_mismatches = 0;
+    std::size_t compared = 0, outliers = 0, frames_with_pixels = 0, coverage_mismatches = 0, simd_compared = 0;
     double worst = 0;
     std::string first_problem;
     for (int i = 0; i < scenes; ++i) {
@@ -340,6 +368,14 @@ TEST_CASE("stress: thousands of random scenes in float and double", "[stress]") 
         const frame<rgb<double>> d = render_any<rgb<double>>(s);
         std::string problem = frame_violation(f, s.overflow);
         if (problem.empty()) problem = frame_violation(d, s.overflow);
+        // Tiled execution (2 threads, the scene's tile size) and, for Phong, SIMD fragments must
+        // reproduce the sequential scalar float frame exactly (this test is built without FMA
+        // contraction, where simd_fragments' lanes perform the scalar path's IEEE operations).
+        if (problem.empty() && !same_frame(f, render_any<rgb_f, tiled_execution>(s))) problem = "tiled frame differs";
+        if (problem.empty() && s.interpolator == 2) {
+            ++simd_compared;
+            if (!same_frame(f, render_any<rgb_f, sequential_execution, simd_fragments<>>(s))) problem = "simd frame differs";
+        }
         if (!problem.empty() && first_problem.empty()) first_problem = "scene " + std::to_string(i) + ": " + problem;
         std::size_t frame_outliers = 0, frame_pixels = 0;
         for (std::size_t p = 0; p < f.colour.size(); ++p) {
@@ -372,6 +408,7 @@ TEST_CASE("stress: thousands of random scenes in float and double", "[stress]") 
     // The scenes must actually exercise the rasterizer: most frames draw something.
     CHECK(frames_with_pixels > std::size_t(scenes) / 4);
     CHECK(compared > 500000);
+    CHECK(simd_compared > std::size_t(scenes) / 4); // a third of the scenes are Phong
     WARN("compared " << compared << " pixels in " << frames_with_pixels << " frames; worst relative difference "
                      << worst << "; outliers " << outliers);
 }
