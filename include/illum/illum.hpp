@@ -7,6 +7,7 @@
 #include "color.hpp"
 #include "error.hpp"
 #include "fast_math.hpp"
+#include "half.hpp"
 #include "illumination.hpp"
 #include "image.hpp"
 #include "interpolate.hpp"
