@@ -14,6 +14,18 @@
 //   (Table 2.12): the same colour the facade must produce. No pixel is excluded; the test
 //   asserts Mesa's own QUADS_FOLLOW value so the premise is checked.
 //
+// - "colour_material_back_only": with two-sided lighting, a per-vertex BACK-only material
+//   (glColorMaterial(BACK, mode) for mode AMBIENT, DIFFUSE or AMBIENT_AND_DIFFUSE, and
+//   likewise glMaterial(BACK, ...) between begin and end) lights back faces with wrong values
+//   in Mesa llvmpipe (green and blue saturate), while glColorMaterial(FRONT_AND_BACK, ...) is
+//   right. The facade follows the spec (2.14.3: the back material's parameter is the current
+//   colour). In the scene two_sided_colour_material Mesa draws the same image the spec
+//   defines in two culled passes: back faces only with COLOR_MATERIAL on FRONT_AND_BACK (a
+//   back face uses only the back material), then front faces only without it (the front
+//   material restored). No pixel is excluded; a test case measures the premise (Mesa's
+//   BACK-only and glMaterial results differ from the spec's value, its FRONT_AND_BACK result
+//   and the facade's three results equal it).
+//
 // Set ILLUM_GL_DUMP_DIR to a directory to get <scene>_illum.png, <scene>_mesa.png and
 // <scene>_diff.png (|difference| x 64, coverage mismatches magenta).
 #include <catch2/catch.hpp>
@@ -30,6 +42,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -42,6 +55,11 @@ extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa.so
 namespace {
 
 using namespace illum::gl;
+
+// the facade's enumerants are GL's
+static_assert(COLOR_MATERIAL == GL_COLOR_MATERIAL && COLOR_MATERIAL_FACE == GL_COLOR_MATERIAL_FACE &&
+              COLOR_MATERIAL_PARAMETER == GL_COLOR_MATERIAL_PARAMETER && COLOR_ARRAY == GL_COLOR_ARRAY &&
+              AMBIENT_AND_DIFFUSE == GL_AMBIENT_AND_DIFFUSE && EMISSION == GL_EMISSION);
 
 constexpr int W = 128, H = 128;
 
@@ -87,6 +105,12 @@ struct mesa_gl {
     void vertex3f(float x, float y, float z) { glVertex3f(x, y, z); }
     void vertex_pointer(int s, enum_type t, int st, const void* p) { glVertexPointer(s, t, st, p); }
     void normal_pointer(enum_type t, int st, const void* p) { glNormalPointer(t, st, p); }
+    void color_pointer(int s, enum_type t, int st, const void* p) { glColorPointer(s, t, st, p); }
+    // the facade's checked (span) arrays are an extension: real GL gets the raw pointer
+    void vertex_pointer(int s, enum_type t, int st, std::span<const float> p) { glVertexPointer(s, t, st, p.data()); }
+    void normal_pointer(enum_type t, int st, std::span<const float> p) { glNormalPointer(t, st, p.data()); }
+    void color_pointer(int s, enum_type t, int st, std::span<const float> p) { glColorPointer(s, t, st, p.data()); }
+    void color_material(enum_type f, enum_type m) { glColorMaterial(f, m); }
     void enable_client_state(enum_type a) { glEnableClientState(a); }
     void disable_client_state(enum_type a) { glDisableClientState(a); }
     void draw_arrays(enum_type m, int f, int c) { glDrawArrays(m, f, c); }
@@ -765,6 +789,223 @@ void depth_and_matrices(G& gl) {
     gl.pop_matrix();
 }
 
+// ---- signed colours, per-vertex materials, COLOR_MATERIAL, colour arrays
+
+/// A subtractive light: a positive directional light and a negative (diffuse and specular)
+/// point light plus a negative spot; the lit colour is clamped only at the end.
+template <class G>
+void subtractive_light(G& gl) {
+    perspective_camera(gl);
+    lit_defaults(gl);
+    v4(gl, LIGHT0, POSITION, 1, 1, 1, 0);
+    v4(gl, LIGHT0, DIFFUSE, 1.0f, 0.9f, 0.8f, 1);
+    gl.enable(LIGHT1);
+    v4(gl, LIGHT1, POSITION, -1.f, 0.5f, -1.5f, 1);
+    v4(gl, LIGHT1, DIFFUSE, -0.6f, -0.3f, -0.9f, 1);
+    v4(gl, LIGHT1, SPECULAR, -0.5f, -0.5f, 0.2f, 1);
+    v4(gl, LIGHT1, AMBIENT, -0.1f, 0.05f, -0.05f, 1);
+    gl.lightf(LIGHT1, LINEAR_ATTENUATION, 0.3f);
+    gl.enable(LIGHT2);
+    v4(gl, LIGHT2, POSITION, 0.5f, -0.5f, 0, 0); // directional with a spot cone (folded)
+    const float dir[3] = {-0.4f, 0.5f, -0.1f};
+    gl.lightfv(LIGHT2, SPOT_DIRECTION, dir);
+    gl.lightf(LIGHT2, SPOT_CUTOFF, 60);
+    gl.lightf(LIGHT2, SPOT_EXPONENT, 2);
+    v4(gl, LIGHT2, DIFFUSE, -0.4f, 0.3f, -0.2f, 1);
+    mat4(gl, FRONT, SPECULAR, 0.6f, 0.6f, 0.6f, 1);
+    gl.materialf(FRONT, SHININESS, 20);
+    gl.translatef(0, 0, -3);
+    sphere_strips(gl, 1.f);
+}
+
+/// Negative material ambient and emission, a negative scene ambient, negative material
+/// diffuse under a negative light (products of two negatives add).
+template <class G>
+void negative_material(G& gl) {
+    perspective_camera(gl);
+    lit_defaults(gl);
+    const float scene_ambient[4] = {0.3f, -0.2f, 0.4f, 1};
+    gl.light_modelfv(LIGHT_MODEL_AMBIENT, scene_ambient);
+    v4(gl, LIGHT0, POSITION, 1, 1, 1, 0);
+    v4(gl, LIGHT0, AMBIENT, 0.5f, 0.5f, 0.5f, 1);
+    gl.enable(LIGHT1);
+    v4(gl, LIGHT1, POSITION, -1, 0, 0.5f, 0);
+    v4(gl, LIGHT1, DIFFUSE, -0.5f, -0.8f, 0.3f, 1);
+    mat4(gl, FRONT, AMBIENT, -0.6f, 0.3f, -0.2f, 1);
+    mat4(gl, FRONT, EMISSION, -0.2f, 0.1f, 0.3f, 1);
+    mat4(gl, FRONT, DIFFUSE, 0.7f, -0.4f, 0.5f, 1);
+    mat4(gl, FRONT, SPECULAR, -0.3f, 0.4f, 0.4f, 1);
+    gl.materialf(FRONT, SHININESS, 10);
+    gl.translatef(0, 0, -3);
+    sphere_strips(gl, 1.f);
+}
+
+/// glMaterial between vertices: each vertex of a strip grid gets its own diffuse (and every
+/// other row its own specular) set inside begin/end.
+template <class G>
+void material_per_vertex(G& gl, enum_type shading) {
+    perspective_camera(gl);
+    lit_defaults(gl);
+    gl.shade_model(shading);
+    v4(gl, LIGHT0, POSITION, 0.3f, 0.5f, 1, 0);
+    gl.materialf(FRONT, SHININESS, 12);
+    gl.translatef(0, 0, -3);
+    gl.rotatef(-20, 1, 0, 0);
+    const int n = 24;
+    const float s = 1.2f;
+    for (int j = 0; j < n; ++j) {
+        gl.begin(TRIANGLE_STRIP);
+        for (int i = 0; i <= n; ++i)
+            for (int k : {j, j + 1}) {
+                const float x = -s + 2 * s * float(i) / float(n), y = -s + 2 * s * float(k) / float(n);
+                mat4(gl, FRONT, DIFFUSE, 0.5f + 0.45f * std::sin(3.f * x * y), 0.5f + 0.45f * std::cos(2.5f * y),
+                     0.3f * (x * x + y * y) + 0.2f, 1);
+                if (k % 2 == 0) mat4(gl, FRONT, SPECULAR, 0.2f + 0.3f * x * x, 0.3f, 0.1f, 1);
+                gl.normal3f(0.3f * x, 0.2f * y, 1);
+                gl.vertex3f(x, y, 0.2f * std::sin(2.f * x));
+            }
+        gl.end();
+    }
+}
+template <class G>
+void material_smooth(G& gl) { material_per_vertex(gl, SMOOTH); }
+template <class G>
+void material_flat(G& gl) { material_per_vertex(gl, FLAT); }
+
+/// COLOR_MATERIAL with `mode`: a sphere whose vertex colours (glColor3f in immediate mode)
+/// feed the tracked parameter; the rest of the material is fixed and non-trivial.
+template <class G>
+void colour_material_mode(G& gl, enum_type mode) {
+    perspective_camera(gl);
+    lit_defaults(gl);
+    v4(gl, LIGHT0, POSITION, 1, 1, 1, 0);
+    v4(gl, LIGHT0, AMBIENT, 0.3f, 0.3f, 0.3f, 1);
+    mat4(gl, FRONT, AMBIENT, 0.3f, 0.1f, 0.1f, 1);
+    mat4(gl, FRONT, DIFFUSE, 0.3f, 0.4f, 0.6f, 1);
+    mat4(gl, FRONT, SPECULAR, 0.4f, 0.4f, 0.4f, 1);
+    mat4(gl, FRONT, EMISSION, 0.05f, 0.0f, 0.1f, 1);
+    gl.materialf(FRONT, SHININESS, 18);
+    gl.color_material(FRONT, mode);
+    gl.enable(COLOR_MATERIAL);
+    gl.translatef(0, 0, -3);
+    const int slices = 40, stacks = 24;
+    for (int i = 0; i < stacks; ++i) {
+        gl.begin(TRIANGLE_STRIP);
+        for (int j = 0; j <= slices; ++j)
+            for (int r : {i, i + 1}) {
+                const auto p = sphere_at(r, j, slices, stacks);
+                gl.color3f(0.5f + 0.5f * p.x, 0.5f + 0.4f * p.y * p.z, 0.6f - 0.5f * p.y);
+                sphere_vertex(gl, p, 1.f);
+            }
+        gl.end();
+    }
+}
+template <class G>
+void colour_material_emission(G& gl) { colour_material_mode(gl, EMISSION); }
+template <class G>
+void colour_material_ambient(G& gl) { colour_material_mode(gl, AMBIENT); }
+template <class G>
+void colour_material_diffuse(G& gl) { colour_material_mode(gl, DIFFUSE); }
+template <class G>
+void colour_material_specular(G& gl) { colour_material_mode(gl, SPECULAR); }
+template <class G>
+void colour_material_amb_diff(G& gl) { colour_material_mode(gl, AMBIENT_AND_DIFFUSE); }
+
+/// COLOR_MATERIAL (AMBIENT_AND_DIFFUSE) fed by a colour array (size 4, interleaved with a
+/// stride) through draw_elements, then an unlit draw of the same arrays (array colour =
+/// vertex colour), with the facade's checked spans.
+template <class G>
+void colour_array(G& gl) {
+    perspective_camera(gl);
+    lit_defaults(gl);
+    v4(gl, LIGHT0, POSITION, 1, 1, 1, 0);
+    mat4(gl, FRONT, SPECULAR, 0.5f, 0.5f, 0.5f, 1);
+    gl.materialf(FRONT, SHININESS, 16);
+    static std::vector<float> positions, normals, colours; // colours: r g b a pad
+    static std::vector<std::uint32_t> indices;
+    if (positions.empty()) {
+        const int slices = 32, stacks = 20;
+        for (int i = 0; i <= stacks; ++i)
+            for (int j = 0; j <= slices; ++j) {
+                const auto p = sphere_at(i, j, slices, stacks);
+                positions.insert(positions.end(), {0.7f * p.x, 0.7f * p.y, 0.7f * p.z});
+                normals.insert(normals.end(), {p.x, p.y, p.z});
+                colours.insert(colours.end(), {0.5f + 0.5f * p.x, 0.3f + 0.3f * p.y, 0.8f - 0.4f * p.z * p.z, 1, -7});
+            }
+        for (int i = 0; i < stacks; ++i)
+            for (int j = 0; j < slices; ++j) {
+                const std::uint32_t t0 = std::uint32_t(i * (slices + 1) + j), b0 = t0 + std::uint32_t(slices + 1);
+                for (std::uint32_t k : {t0, b0, t0 + 1, t0 + 1, b0, b0 + 1}) indices.push_back(k);
+            }
+    }
+    gl.enable(COLOR_MATERIAL);
+    gl.vertex_pointer(3, FLOAT, 0, std::span<const float>(positions));
+    gl.normal_pointer(FLOAT, 0, std::span<const float>(normals));
+    gl.color_pointer(4, FLOAT, 5 * sizeof(float), std::span<const float>(colours));
+    gl.enable_client_state(VERTEX_ARRAY);
+    gl.enable_client_state(NORMAL_ARRAY);
+    gl.enable_client_state(COLOR_ARRAY);
+    gl.translatef(-0.6f, 0.3f, -3);
+    gl.draw_elements(TRIANGLES, int(indices.size()), UNSIGNED_INT, indices.data());
+    gl.disable(LIGHTING);
+    gl.translatef(1.2f, -0.6f, 0);
+    gl.draw_elements(TRIANGLES, int(indices.size()), UNSIGNED_INT, indices.data());
+    gl.disable_client_state(VERTEX_ARRAY);
+    gl.disable_client_state(NORMAL_ARRAY);
+    gl.disable_client_state(COLOR_ARRAY);
+    gl.disable(COLOR_MATERIAL);
+}
+
+/// Two-sided lighting with COLOR_MATERIAL on the BACK face only: the tube's inside takes the
+/// vertex colours, its outside keeps the front material. Mesa departs from the spec here
+/// ("colour_material_back_only" in the header) and draws the spec's image in two culled passes.
+template <class G>
+void two_sided_colour_material(G& gl) {
+    perspective_camera(gl);
+    lit_defaults(gl);
+    gl.light_modeli(LIGHT_MODEL_TWO_SIDE, 1);
+    v4(gl, LIGHT0, POSITION, 0.3f, 1, 1, 0);
+    mat4(gl, FRONT, DIFFUSE, 0.9f, 0.3f, 0.2f, 1);
+    mat4(gl, BACK, SPECULAR, 0.6f, 0.6f, 0.6f, 1);
+    gl.materialf(BACK, SHININESS, 20);
+    gl.translatef(0, 0, -3.2f);
+    gl.rotatef(-55, 1, 0, 0);
+    const auto tube = [&] {
+        const int n = 48, m = 12;
+        for (int j = 0; j < m; ++j) {
+            gl.begin(TRIANGLE_STRIP);
+            for (int i = 0; i <= n; ++i) {
+                const double a = 0.8 + 4.6 * i / n;
+                const float x = float(std::sin(a)), z = float(std::cos(a));
+                for (int k : {j + 1, j}) {
+                    const float y = -0.9f + 1.8f * float(k) / float(m);
+                    gl.color3f(0.5f + 0.4f * x, 0.5f + 0.4f * y, 0.6f + 0.3f * z);
+                    gl.normal3f(x, 0, z);
+                    gl.vertex3f(0.8f * x, y, 0.8f * z);
+                }
+            }
+            gl.end();
+        }
+    };
+    if constexpr (G::is_mesa) {
+        gl.enable(CULL_FACE);
+        gl.cull_face(FRONT); // pass 1: back faces, whose back material tracks the colour
+        gl.color_material(FRONT_AND_BACK, AMBIENT_AND_DIFFUSE);
+        gl.enable(COLOR_MATERIAL);
+        tube();
+        gl.disable(COLOR_MATERIAL);
+        mat4(gl, FRONT, AMBIENT, 0.2f, 0.2f, 0.2f, 1); // the front material as before pass 1
+        mat4(gl, FRONT, DIFFUSE, 0.9f, 0.3f, 0.2f, 1);
+        gl.cull_face(BACK); // pass 2: front faces
+        tube();
+        gl.disable(CULL_FACE);
+    } else {
+        gl.color_material(BACK, AMBIENT_AND_DIFFUSE);
+        gl.enable(COLOR_MATERIAL);
+        tube();
+    }
+}
+
 // ---------------------------------------------------------------- running and comparing
 
 using frame = std::vector<std::uint8_t>; // RGBA8, bottom-up rows
@@ -798,6 +1039,12 @@ const std::vector<scene>& scenes() {
         ILLUM_SCENE(near_plane_flat, true), ILLUM_SCENE(vertex_arrays, false),
         ILLUM_SCENE(rescale_normal, false),    ILLUM_SCENE(culling, false),
         ILLUM_SCENE(depth_and_matrices, false),
+        ILLUM_SCENE(subtractive_light, false), ILLUM_SCENE(negative_material, false),
+        ILLUM_SCENE(material_smooth, false),   ILLUM_SCENE(material_flat, false),
+        ILLUM_SCENE(colour_material_emission, false), ILLUM_SCENE(colour_material_ambient, false),
+        ILLUM_SCENE(colour_material_diffuse, false),  ILLUM_SCENE(colour_material_specular, false),
+        ILLUM_SCENE(colour_material_amb_diff, false), ILLUM_SCENE(colour_array, false),
+        ILLUM_SCENE(two_sided_colour_material, false),
     };
     return all;
 }
@@ -900,6 +1147,52 @@ TEST_CASE("Mesa's premises: llvmpipe, 8 lights, QUADS keep the last vertex", "[g
     CHECK(follow == 1);
 }
 
+TEST_CASE("Mesa's premise: COLOR_MATERIAL on BACK alone departs from the spec; the facade does not", "[gl][mesa]") {
+    // one back-facing (clockwise) triangle, two-sided lighting, normal (0, 0, -1): the back
+    // side is lit with -n = VP = h, n.h = 1. Back material: ambient a, diffuse d, specular
+    // 0.1, shininess 0; LIGHT0 ambient 0.5. Back colour = 0.2 a + 0.5 a + d + 0.1.
+    const float colour[3] = {0.2f, 0.5f, 0.1f};
+    enum class how { back_only, front_and_back, material_calls };
+    auto draw = [&](auto& gl, how h) {
+        gl.viewport(0, 0, W, H);
+        gl.clear_color(0, 0, 0, 0);
+        gl.clear(COLOR_BUFFER_BIT);
+        gl.enable(LIGHTING);
+        gl.enable(LIGHT0);
+        gl.light_modeli(LIGHT_MODEL_TWO_SIDE, 1);
+        v4(gl, LIGHT0, AMBIENT, 0.5f, 0.5f, 0.5f, 1);
+        mat4(gl, FRONT, DIFFUSE, 0.9f, 0.3f, 0.2f, 1);
+        mat4(gl, BACK, DIFFUSE, 0.2f, 0.4f, 0.9f, 1);
+        mat4(gl, FRONT_AND_BACK, SPECULAR, 0.1f, 0.1f, 0.1f, 1);
+        if (h != how::material_calls) {
+            gl.color_material(h == how::back_only ? BACK : FRONT_AND_BACK, DIFFUSE);
+            gl.enable(COLOR_MATERIAL);
+        }
+        gl.begin(TRIANGLES);
+        if (h == how::material_calls) mat4(gl, BACK, DIFFUSE, colour[0], colour[1], colour[2], 1);
+        else gl.color3f(colour[0], colour[1], colour[2]);
+        gl.normal3f(0, 0, -1);
+        gl.vertex3f(-1, -1, 0);
+        gl.vertex3f(-1, 1, 0);
+        gl.vertex3f(1, -1, 0);
+        gl.end();
+    };
+    std::uint8_t expected[3];
+    for (int k = 0; k < 3; ++k) expected[k] = unorm8_like_mesa(0.7f * 0.2f + colour[k] + 0.1f);
+    const std::size_t p = (std::size_t(4) * W + 4) * 4; // window pixel (4, 4): inside
+    for (how h : {how::back_only, how::front_and_back, how::material_calls}) {
+        const frame mesa = render_mesa([&](mesa_gl& gl) { draw(gl, h); });
+        const frame ours = render_illum([&](illum_gl& gl) { draw(gl, h); });
+        INFO("variant " << int(h));
+        bool mesa_right = true;
+        for (int k = 0; k < 3; ++k) {
+            CHECK(int(ours[p + std::size_t(k)]) == int(expected[k]));
+            mesa_right = mesa_right && mesa[p + std::size_t(k)] == expected[k];
+        }
+        CHECK(mesa_right == (h == how::front_and_back));
+    }
+}
+
 TEST_CASE("Mesa converts colours to 8 bits as unorm8_like_mesa (ties to even), not round-half-up", "[gl][mesa]") {
     // 64 x 8 one-pixel flat quads; colour (k + f) / 255 with f around 0.5 (the ties)
     auto draw = [](auto& gl) {
@@ -972,12 +1265,12 @@ TEST_CASE("Mesa's fill rule is bottom-left in image orientation, and the facade'
 TEST_CASE("The facade matches Mesa llvmpipe pixel by pixel on every scene", "[gl][mesa]") {
     const char* dump = std::getenv("ILLUM_GL_DUMP_DIR");
     long total_compared = 0;
-    std::printf("%-22s %8s %9s %4s %8s %6s\n", "scene", "compared", "coverage", "max", "mean", ">1");
+    std::printf("%-26s %8s %9s %4s %8s %6s\n", "scene", "compared", "coverage", "max", "mean", ">1");
     for (const scene& s : scenes()) {
         const frame mesa = render_mesa(s.mesa), ours = render_illum(s.ours);
         frame diff;
         const comparison c = compare(ours, mesa, dump ? &diff : nullptr);
-        std::printf("%-22s %8ld %9ld %4d %8.4f %6ld\n", s.name, c.compared, c.coverage_mismatches, c.max_difference,
+        std::printf("%-26s %8ld %9ld %4d %8.4f %6ld\n", s.name, c.compared, c.coverage_mismatches, c.max_difference,
                     c.mean_difference, c.differing_by_more_than_1);
         if (dump) {
             const std::string base = std::string(dump) + "/" + s.name;
