@@ -24,8 +24,10 @@ if(ILLUM_WITH_MESA AND OSMESA_LIB)
   target_compile_definitions(accuracy_report PRIVATE ILLUM_PEER_OSMESA)
 endif()
 illum_project_options(accuracy_report)
+illum_native_simd_options(accuracy_report) # as trade_bench: the SIMD configurations are measured as built for this machine
 
 # trade_bench: illum's renderer and GL facade on the peer's scenes (names pair with peer_bench).
 add_executable(trade_bench ${CMAKE_CURRENT_SOURCE_DIR}/trade_bench.cpp)
 target_link_libraries(trade_bench PRIVATE illum::illum benchmark::benchmark)
 illum_project_options(trade_bench)
+illum_native_simd_options(trade_bench)

@@ -33,6 +33,9 @@
 #include <illum/overflow.hpp>
 #include <illum/reflection.hpp>
 #include <illum/renderer.hpp>
+#include <illum/execution.hpp>
+#include <illum/half.hpp>
+#include <illum/simd_raster.hpp>
 
 namespace peer {
 
@@ -785,17 +788,34 @@ Math make_math(const scene& s) {
 /// One illum renderer configuration: interpolator Interp, colour and compute scalar T
 /// (float or double), math policy Math; Blinn-Phong, infinite viewer, perspective-correct,
 /// depth LESS, back faces culled, keep_hdr (HDR kept; the 8-bit image clamps as GL does).
-template <class Interp, class T, class Math>
+/// Fragments: scalar_fragments or simd_fragments<> (name suffix `_simd`); Threads 1
+/// (sequential_execution) or more (tiled_execution, 64-pixel tiles; suffix `_t<Threads>`);
+/// HalfStorage: the HDR frame is stored as rgb<half> after the draw (suffix `_half`, the
+/// conversion timed as part of the frame).
+template <class Interp, class T, class Math, class Fragments = illum::scalar_fragments, int Threads = 1,
+          bool HalfStorage = false>
 struct illum_config {
     using interpolator = Interp;
     using scalar = T;
     using math = Math;
+    using fragments = Fragments;
+    using execution = std::conditional_t<Threads == 1, illum::sequential_execution, illum::tiled_execution>;
+    static constexpr int threads = Threads;
+    static constexpr bool half_storage = HalfStorage;
+    static constexpr bool simd = !std::is_same_v<Fragments, illum::scalar_fragments>;
+    static execution make_execution() {
+        if constexpr (Threads == 1) return {};
+        else return illum::tiled_execution{Threads, 64};
+    }
     static std::string name() {
         return std::string(interpolator_name<Interp>) + "_" + (sizeof(T) == 4 ? "float" : "double") + "_" +
-               math_name<Math>;
+               math_name<Math> + (simd ? "_simd" : "") + (HalfStorage ? "_half" : "") +
+               (Threads == 1 ? "" : "_t" + std::to_string(Threads));
     }
     static config describe() {
-        return {"illum", name(), interpolator_name<Interp>, sizeof(T) == 4 ? "float" : "double", math_name<Math>};
+        return {"illum", name(), interpolator_name<Interp>,
+                std::string(sizeof(T) == 4 ? "float" : "double") + (HalfStorage ? " (half storage)" : ""),
+                math_name<Math>};
     }
 };
 
@@ -806,13 +826,16 @@ public:
     using T = typename Config::scalar;
     using C = illum::rgb<T>;
     using lights_type = decltype(illum_lights<T>(std::declval<const scene&>()));
-    using renderer_type = illum::renderer<C, typename Config::interpolator, illum::blinn_phong, lights_type,
-                                          illum::keep_hdr, illum::infinite_viewer, typename Config::math>;
+    using renderer_type =
+        illum::renderer<C, typename Config::interpolator, illum::blinn_phong, lights_type, illum::keep_hdr,
+                        illum::infinite_viewer, typename Config::math, illum::perspective_correct, illum::depth_less,
+                        typename Config::execution, typename Config::fragments>;
 
     /// Modelview s.view() for a world-space mesh (world_mesh()), else s.model_view().
     illum_scene_renderer(const scene& s, int width, int height, bool world_space_mesh)
         : renderer_(illum_lights<T>(s), illum::blinn_phong{}, illum::infinite_viewer{},
-                    make_math<typename Config::math>(s)),
+                    make_math<typename Config::math>(s), illum::keep_hdr{}, typename Config::interpolator{},
+                    Config::make_execution()),
           material_(s.material<T>()), colour_(width, height, C::zero()), depth_(width, height, 1.f),
           model_view_(world_space_mesh ? s.view() : s.model_view()), projection_(s.projection(width, height)) {
         renderer_.options().view = {0, 0, width, height};
@@ -824,6 +847,10 @@ public:
         colour_.view().fill(C::zero());
         depth_.view().fill(1.f);
         renderer_.draw({colour_.view(), depth_.view()}, m, material_, model_view_, projection_);
+        if constexpr (Config::half_storage) {
+            for (int y = 0; y < colour_.height(); ++y)
+                for (int x = 0; x < colour_.width(); ++x) stored_(x, y) = illum::color_cast<illum::half>(colour_(x, y));
+        }
     }
 
     peer::frame result() const {
@@ -832,19 +859,34 @@ public:
         f.coverage = illum::image<std::uint8_t>(colour_.width(), colour_.height(), 0);
         for (int y = 0; y < colour_.height(); ++y)
             for (int x = 0; x < colour_.width(); ++x) {
-                f.hdr(x, y) = illum::color_cast<double>(colour_(x, y));
+                f.hdr(x, y) = illum::color_cast<double>(stored(x, y));
                 f.coverage(x, y) = depth_(x, y) < 1.f ? 1 : 0;
             }
-        f.ldr = illum::to_rgba8(colour_);
+        if constexpr (Config::half_storage) {
+            illum::image<C> widened(colour_.width(), colour_.height());
+            for (int y = 0; y < colour_.height(); ++y)
+                for (int x = 0; x < colour_.width(); ++x) widened(x, y) = stored(x, y);
+            f.ldr = illum::to_rgba8(widened);
+        } else {
+            f.ldr = illum::to_rgba8(colour_);
+        }
         f.has_hdr = true;
         return f;
     }
     const illum::image<C>& colour() const noexcept { return colour_; }
 
 private:
+    /// The stored HDR value of a pixel (the half-precision copy when HalfStorage).
+    C stored(int x, int y) const {
+        if constexpr (Config::half_storage) return illum::color_cast<T>(stored_(x, y));
+        else return colour_(x, y);
+    }
+
     renderer_type renderer_;
     illum::material<C> material_;
     illum::image<C> colour_;
+    illum::image<illum::rgb_h> stored_{Config::half_storage ? colour_.width() : 0,
+                                       Config::half_storage ? colour_.height() : 0};
     illum::image<float> depth_;
     glm::mat4 model_view_, projection_;
 };
@@ -852,7 +894,8 @@ private:
 using flat_last = illum::flat_shading<>;
 /// The configurations measured: every interpolator in float and double with exact math; the
 /// fast math policies in float where they act (pow per vertex for Gouraud, per pixel for Phong;
-/// rsqrt and renormalisation per pixel for Phong).
+/// rsqrt and renormalisation per pixel for Phong); Phong with SIMD fragments (exact and
+/// fast_pow), the three interpolators on two threads, and Phong stored in half precision.
 using illum_configs = std::tuple<
     illum_config<flat_last, float, illum::exact_math>, illum_config<flat_last, double, illum::exact_math>,
     illum_config<illum::gouraud_shading, float, illum::exact_math>,
@@ -867,7 +910,14 @@ using illum_configs = std::tuple<
     illum_config<illum::phong_shading, float, illum::table_pow_math<256>>,
     illum_config<illum::phong_shading, float, illum::rsqrt_newton_math>,
     illum_config<illum::phong_shading, float, illum::rsqrt_estimate_math>,
-    illum_config<illum::phong_shading, float, illum::no_renormalize_math>>;
+    illum_config<illum::phong_shading, float, illum::no_renormalize_math>,
+    // SIMD fragments (Phong only), two threads over tiles, half-precision HDR storage
+    illum_config<illum::phong_shading, float, illum::exact_math, illum::simd_fragments<>>,
+    illum_config<illum::phong_shading, float, illum::fast_pow_math, illum::simd_fragments<>>,
+    illum_config<illum::phong_shading, float, illum::exact_math, illum::simd_fragments<>, 2>,
+    illum_config<illum::gouraud_shading, float, illum::exact_math, illum::scalar_fragments, 2>,
+    illum_config<flat_last, float, illum::exact_math, illum::scalar_fragments, 2>,
+    illum_config<illum::phong_shading, float, illum::exact_math, illum::scalar_fragments, 1, true>>;
 
 /// Calls f(Config{}) for every configuration in the tuple type Configs.
 template <class Configs, class F>

@@ -55,6 +55,23 @@ def parse_name(name):
     return tuple(parts)
 
 
+def config_threads(config):
+    """Threads an illum configuration runs on: its `_t<N>` suffix, else 1."""
+    m = re.search(r"_t(\d+)$", config)
+    return int(m.group(1)) if m else 1
+
+
+VARIANT_SUFFIXES = ("_simd", "_half", "_t2")
+
+
+def base_config(config):
+    """The scalar, sequential, float-storage configuration a variant derives from."""
+    for suffix in ("_t2", "_half", "_simd"):
+        if config.endswith(suffix):
+            config = config[: -len(suffix)]
+    return config
+
+
 def cpu_model():
     try:
         with open("/proc/cpuinfo") as f:
@@ -320,7 +337,7 @@ def main():
                 continue
             _, res, tess, lights, config = p
             parts = config.split("_")
-            if len(parts) < 3 or parts[1] != "float" or parts[2] in ("exact", "gl"):
+            if len(parts) < 3 or parts[1] != "float" or parts[2] in ("exact", "gl") or base_config(config) != config:
                 continue
             exact = illum.get(f"illum/{res}/{tess}/{lights}/{parts[0]}_float_exact")
             if not exact:
@@ -329,6 +346,33 @@ def main():
             re_ = acc_of(f"{parts[0]}_float_exact", tess, lights)
             md.append(f"| {tess} | {lights} | {config} | {fmt(illum[name][0] / exact[0])} | "
                       f"{fmt(r['rmse_8bit']) if r else '-'} | {fmt(re_['rmse_8bit']) if re_ else '-'} |")
+        md.append("")
+        # execution and storage variants: SIMD fragments, two threads over tiles, half storage
+        md.append("Execution and storage variants against the same configuration scalar, on one thread, with float "
+                  "storage (1920x1080; `_simd`: simd_fragments<> with this machine's lanes, `_t2`: tiled_execution on "
+                  "2 threads, `_half`: the HDR frame stored as rgb<half>, conversion included; llvmpipe ratio at the "
+                  "same thread count):\n")
+        md.append("| mesh | lights | configuration | threads | ms/frame | time / base | RMSE | RMSE of base | "
+                  "RMSE HDR | RMSE HDR of base | ratio vs llvmpipe |")
+        md.append("|---|---|---|---|---|---|---|---|---|---|---|")
+        for name in sorted(illum):
+            p = parse_name(name)
+            if not p or p[1] != "1920x1080":
+                continue
+            _, res, tess, lights, config = p
+            base = base_config(config)
+            if base == config:
+                continue
+            b = illum.get(f"illum/{res}/{tess}/{lights}/{base}")
+            r, rb = acc_of(config, tess, lights), acc_of(base, tess, lights)
+            threads = config_threads(config)
+            peer = peer2 if threads == 2 else peer1
+            pn = f"peer/{res}/{tess}/{lights}/{PEER_OF.get(config.split('_')[0], '')}"
+            ratio = illum[name][0] / peer[pn][0] if pn in peer else None
+            md.append(f"| {tess} | {lights} | {config} | {threads} | {fmt(illum[name][0])} | "
+                      f"{fmt(illum[name][0] / b[0]) if b else '-'} | {fmt(r['rmse_8bit']) if r else '-'} | "
+                      f"{fmt(rb['rmse_8bit']) if rb else '-'} | {fmt(r['rmse_hdr']) if r else '-'} | "
+                      f"{fmt(rb['rmse_hdr']) if rb else '-'} | {fmt(ratio)} |")
         md.append("")
 
     # ---------------- main table
@@ -343,7 +387,8 @@ def main():
     md.append("## Frames: time and error per configuration\n")
     md.append("ms/frame (median). `ratio` = illum's time / llvmpipe's time for the llvmpipe mode doing the same "
               "work (flat <-> gl_flat, gouraud <-> gl_smooth, phong <-> glsl_blinn_phong) at 1 and at 2 llvmpipe "
-              "threads; below 1 illum is faster. Error columns from the accuracy report (same tessellation and "
+              "threads; below 1 illum is faster. illum's `_t2` configurations run on 2 threads (their time is in "
+              "the 2-thread column and compared with llvmpipe at 2 threads only), all others on one. Error columns from the accuracy report (same tessellation and "
               "lights; images at the accuracy resolution).\n")
     md.append("| resolution | mesh | lights | renderer | configuration | ms/frame (1 thr) | ms/frame (2 thr) | "
               "Mpixel/s | max err (8-bit) | RMSE (8-bit) | PSNR dB | differing px | RMSE (HDR) | ratio vs 1 thr | ratio vs 2 thr |")
@@ -356,7 +401,9 @@ def main():
             label = "llvmpipe"
             interp = None
         else:
-            t1 = t2 = illum[name][0]
+            threads = config_threads(config)
+            t1 = illum[name][0] if threads == 1 else None
+            t2 = illum[name][0] if threads == 2 else None
             pix = illum[name][1]
             label = "illum"
             interp = config.split("_")[0]
@@ -364,12 +411,17 @@ def main():
         ratio1 = ratio2 = None
         if system != "peer" and interp in PEER_OF:
             pn = f"peer/{res}/{tess}/{lights}/{PEER_OF[interp]}"
-            if pn in peer1:
+            mine = t1 if t1 is not None else t2
+            if pn in peer1 and t1 is not None:
                 ratio1 = t1 / peer1[pn][0]
             if pn in peer2:
-                ratio2 = t1 / peer2[pn][0]
-        t2_cell = fmt(t2) if system == "peer" else "(1 thread)"
-        md.append(f"| {res} | {tess} | {lights} | {label} | {config} | {fmt(t1)} | {t2_cell} | "
+                ratio2 = mine / peer2[pn][0]
+        if system == "peer" or t2 is not None:
+            t2_cell = fmt(t2)
+        else:
+            t2_cell = "(1 thread)"
+        t1_cell = fmt(t1) if t1 is not None else "(2 threads)"
+        md.append(f"| {res} | {tess} | {lights} | {label} | {config} | {t1_cell} | {t2_cell} | "
                   f"{fmt(pix / 1e6 if pix else None)} | "
                   f"{fmt(r['max_abs_8bit']) if r else '-'} | {fmt(r['rmse_8bit']) if r else '-'} | "
                   f"{fmt_psnr(r['psnr_8bit']) if r else '-'} | {fmt(r['differing']) if r else '-'} | "
@@ -446,7 +498,7 @@ def main():
                 if name not in peer1:
                     continue
                 pts.append((peer1[name][0], r["rmse_8bit"], config, "peer"))
-            else:
+            elif config_threads(config) == 1:  # the figure compares one-thread frames
                 pts.append((illum[name][0], r["rmse_8bit"], config, "illum"))
         panels.append((f"1920x1080, {tess}, one directional light", pts))
     write_svg(a.out_svg, panels)
@@ -459,7 +511,8 @@ def main():
     md.append("")
     md.append("## Figure\n")
     md.append(f"![error vs time per frame]({os.path.basename(a.out_svg)})\n")
-    md.append("8-bit RMSE against the exact reference vs ms/frame at 1920x1080 (llvmpipe at 1 thread), log-log; "
+    md.append("8-bit RMSE against the exact reference vs ms/frame at 1920x1080, one thread for both (llvmpipe with "
+              "LP_NUM_THREADS=1; illum's `_t2` configurations are in the tables only), log-log; "
               "the dashed line is the Pareto front (no configuration is both faster and more accurate than a "
               "point on it). RMSE 0 is drawn at 0.01.\n")
 
