@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <span>
 #include <tuple>
@@ -408,4 +409,68 @@ TEMPLATE_TEST_CASE("constant_term and illuminate()", "[illumination]", float, do
     CHECK(double(shade.constant_term()[0]) == Approx(0.01 + 0.1 + 0.2).epsilon(1e-6));
     const v3<T> p(0.1, 0.2, 0), n(0, 0, 1);
     CHECK(illuminate(m, lights, p, n, blinn_phong{}) == shade(p, n));
+}
+
+namespace {
+/// Blinn-Phong that does not split its half vector (the per-point path), and one that counts
+/// how often its half vector is computed.
+struct unsplit_blinn_phong {
+    static constexpr bool reflects_ambient = true;
+    static constexpr bool reflects_diffuse = true;
+    static constexpr bool reflects_specular = true;
+    template <class V, class Math>
+    scalar_of<V> specular_term(const V& n, const V& l, const V& v, scalar_of<V> s, const Math& math) const noexcept {
+        return blinn_phong{}.specular_term(n, l, v, s, math);
+    }
+};
+inline int half_vector_calls = 0;
+struct counting_blinn_phong : blinn_phong {
+    template <class V, class Math>
+    V half_vector(const V& l, const V& v, const Math& math) const noexcept {
+        ++half_vector_calls;
+        return blinn_phong::half_vector(l, v, math);
+    }
+    template <class V, class Math>
+    scalar_of<V> specular_term(const V& n, const V& l, const V& v, scalar_of<V> s, const Math& math) const noexcept {
+        return specular_from_half(n, half_vector(l, v, math), s, math);
+    }
+};
+} // namespace
+
+TEMPLATE_TEST_CASE("half vectors of directional lights under an infinite viewer are computed once per draw, same bits",
+                   "[illumination]", float, double) {
+    using T = TestType;
+    using C = rgb<T>;
+    STATIC_REQUIRE(SplitsHalfVector<blinn_phong, T>);
+    STATIC_REQUIRE(!SplitsHalfVector<unsplit_blinn_phong, T>);
+    STATIC_REQUIRE(detail::uses_bound_half<directional_light<C>, C, blinn_phong, infinite_viewer, T>);
+    STATIC_REQUIRE(!detail::uses_bound_half<point_light<C>, C, blinn_phong, infinite_viewer, T>);   // L varies
+    STATIC_REQUIRE(!detail::uses_bound_half<directional_light<C>, C, blinn_phong, local_viewer, T>); // V varies
+    STATIC_REQUIRE(!detail::uses_bound_half<directional_light<C>, C, phong, infinite_viewer, T>);   // no H
+    const material<C> m(grey<C>(0.2), grey<C>(0.6), grey<C>(0.9), T(37), grey<C>(0.01));
+    std::vector<directional_light<C>> dirs{{{0.3f, 0.5f, 1}, grey<C>(0.1), grey<C>(0.7), grey<C>(1)},
+                                           {{-1, 0.2f, 0.4f}, grey<C>(0), grey<C>(0.5), grey<C>(0.8)}};
+    const auto lights = std::tuple{std::span(dirs), point_light<C>({1, 2, 4}, grey<C>(0), grey<C>(1), grey<C>(1))};
+    const infinite_viewer tilted{{0.1f, -0.2f, 0.97f}};
+    const auto split = make_shader(m, lights, blinn_phong{}, tilted);
+    const auto per_point = make_shader(m, lights, unsplit_blinn_phong{}, tilted);
+    // bit-identical over many normals, including ones facing away from a light
+    int compared = 0;
+    for (int i = 0; i < 40; ++i)
+        for (int j = 0; j < 40; ++j) {
+            const T theta = T(i) * T(0.08), phi = T(j) * T(0.157);
+            const v3<T> n(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
+            const v3<T> p(T(i) * T(0.01), T(j) * T(-0.02), T(-1));
+            const C a = split(p, n), b = per_point(p, n);
+            for (std::size_t k = 0; k < 3; ++k) REQUIRE(std::memcmp(&a[k], &b[k], sizeof(T)) == 0);
+            ++compared;
+        }
+    CHECK(compared == 1600);
+    // counted: one H per directional light at make_shader, none per shaded point; the point
+    // light (L varies) computes its H per point
+    half_vector_calls = 0;
+    const auto counted = make_shader(m, lights, counting_blinn_phong{}, tilted);
+    CHECK(half_vector_calls == 2);
+    for (int i = 0; i < 10; ++i) (void)counted(v3<T>(0, 0, -1), v3<T>(0, 0, 1));
+    CHECK(half_vector_calls == 2 + 10);
 }

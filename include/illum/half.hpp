@@ -9,6 +9,10 @@
 
 #include "color.hpp"
 
+#if defined(__F16C__)
+#include <immintrin.h>
+#endif
+
 namespace illum {
 
 namespace detail {
@@ -84,7 +88,9 @@ struct half {
     std::uint16_t bits = 0;
 
     constexpr half() noexcept = default;
-    constexpr half(float x) noexcept : bits(detail::half_bits_from(x)) {}
+    /// With F16C (x86 -mf16c, part of -march=native on CPUs since 2012) run-time conversions
+    /// use its instructions, which round the same way (tests/half_test.cpp checks all values).
+    constexpr half(float x) noexcept : bits(from_float(x)) {}
     constexpr half(double x) noexcept : bits(detail::half_bits_from(x)) {}
     /// Integers through double: exact up to 2^53, so rounded once (|i| >= 65520 gives +-Inf).
     template <std::integral I>
@@ -95,7 +101,12 @@ struct half {
         h.bits = b;
         return h;
     }
-    constexpr operator float() const noexcept { return detail::float_from_half_bits(bits); }
+    constexpr operator float() const noexcept {
+#if defined(__F16C__)
+        if (!std::is_constant_evaluated()) return _cvtsh_ss(bits);
+#endif
+        return detail::float_from_half_bits(bits);
+    }
 
     /// Largest finite value, 65504 = (2 - 2^-10) * 2^15.
     static constexpr half max() noexcept { return from_bits(0x7bffu); }
@@ -104,6 +115,14 @@ struct half {
     /// Smallest positive subnormal value, 2^-24.
     static constexpr half denorm_min() noexcept { return from_bits(0x0001u); }
     static constexpr half infinity() noexcept { return from_bits(0x7c00u); }
+
+private:
+    static constexpr std::uint16_t from_float(float x) noexcept {
+#if defined(__F16C__)
+        if (!std::is_constant_evaluated()) return static_cast<std::uint16_t>(_cvtss_sh(x, _MM_FROUND_TO_NEAREST_INT));
+#endif
+        return detail::half_bits_from(x);
+    }
 };
 
 static_assert(sizeof(half) == 2 && std::is_trivially_copyable_v<half> && std::is_standard_layout_v<half>);

@@ -91,11 +91,14 @@ template <class T>
 concept LightSet = detail::all_light_set_elements<std::remove_cvref_t<T>>::value ||
                    detail::light_range<std::remove_cvref_t<T>>;
 
-/// A light bound to a material: the colour products k * I computed once per draw.
+/// A light bound to a material: the colour products k * I computed once per draw, and for a
+/// light of constant direction seen from a viewer at infinity under a model that splits its
+/// half vector (SplitsHalfVector), that half vector H (else unused, 0).
 template <class L, class C>
 struct bound_light {
     L light;
     C ambient, diffuse, specular; // a_cm * a_cli, d_cm * d_cli, s_cm * s_cli
+    glm::vec<3, typename C::value_type> half{0, 0, 0};
 };
 
 namespace detail {
@@ -131,6 +134,27 @@ auto bind_element(const E& e, const material<C>& m) {
         for (const auto& l : e) out.push_back(bind_light(l, m));
         return out;
     }
+}
+
+/// Whether shading with model M, viewer W at compute element type E uses bound_light::half of
+/// light type L: L constant, V constant, M splits H, and E the colour's own precision (so the
+/// per-draw H is the bits the per-point computation would give).
+template <class L, class C, class M, class W, class E>
+inline constexpr bool uses_bound_half = M::reflects_specular && constant_direction_v<L> && !W::local &&
+                                        std::is_same_v<E, typename C::value_type> &&
+                                        SplitsHalfVector<M, typename C::value_type>;
+
+template <class M, class W, class Math, class L, class C>
+void bind_half(bound_light<L, C>& b, const M& model, const W& viewer, const Math& math) {
+    using T = typename C::value_type;
+    if constexpr (uses_bound_half<L, C, M, W, T>) {
+        const vec3<T> origin{};
+        b.half = model.half_vector(b.light.incident(origin, math).light_vector, viewer.view_vector(origin, math), math);
+    }
+}
+template <class M, class W, class Math, class L, class C>
+void bind_half(std::vector<bound_light<L, C>>& v, const M& model, const W& viewer, const Math& math) {
+    for (auto& b : v) bind_half(b, model, viewer, math);
 }
 
 template <class C, class Set>
@@ -221,7 +245,13 @@ private:
             if constexpr (Model::reflects_ambient && !at_infinity_v<L>) add(out.primary, b.ambient, inc.factor);
             if constexpr (Model::reflects_diffuse) add(out.primary, b.diffuse, inc.factor * positive_part(n_dot_l));
             if constexpr (Model::reflects_specular) {
-                const S term = model_.specular_term(n, inc.light_vector, view, shininess, math_);
+                const S term = [&] {
+                    if constexpr (detail::uses_bound_half<L, C, Model, ViewerT, E>)
+                        return S(model_.specular_from_half(n, V(S(E(b.half.x)), S(E(b.half.y)), S(E(b.half.z))),
+                                                           shininess, math_));
+                    else
+                        return S(model_.specular_term(n, inc.light_vector, view, shininess, math_));
+                }();
                 // f_i: no specular from a light behind the surface (N.L <= 0)
                 add(out.secondary, b.specular, select(S(E(0)) < n_dot_l, inc.factor * term, S(E(0))));
             }
@@ -270,6 +300,8 @@ template <Colour C, class Lights, class Model = blinn_phong, class ViewerT = inf
     requires LightSet<Lights> && ReflectionModel<Model> && Viewer<ViewerT> && MathPolicy<Math>
 auto make_shader(const material<C>& m, const Lights& lights, Model model = {}, ViewerT viewer = {}, Math math = {}) {
     auto bound = detail::bind_set(lights, m);
+    if constexpr (Model::reflects_specular && !ViewerT::local)
+        std::apply([&](auto&... b) { (detail::bind_half(b, model, viewer, math), ...); }, bound);
     C constant = m.emission();
     if constexpr (Model::reflects_ambient)
         std::apply([&](const auto&... b) { (detail::add_constant(constant, b), ...); }, bound);

@@ -99,6 +99,7 @@ struct directional_light {
     using colour_type = C;
     static constexpr bool directional = true;
     static constexpr bool at_infinity = true;
+    static constexpr bool constant_direction = true;
 
     /// I_a, I_d, I_s (validated at construction: finite, >= 0).
     constexpr const C& ambient() const noexcept { return ambient_; }
@@ -249,6 +250,15 @@ private:
 template <class L>
 inline constexpr bool at_infinity_v = [] {
     if constexpr (requires { L::at_infinity; }) return bool(L::at_infinity);
+    else return false;
+}();
+
+/// True for lights whose L is the same unit vector at every point (declare `static constexpr
+/// bool constant_direction = true`, as directional_light does): with a viewer at infinity the
+/// equation then computes a half vector once per draw.
+template <class L>
+inline constexpr bool constant_direction_v = [] {
+    if constexpr (requires { L::constant_direction; }) return bool(L::constant_direction);
     else return false;
 }();
 

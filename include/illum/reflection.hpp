@@ -34,6 +34,17 @@ concept SpecularTermIfDeclared = !M::reflects_specular || ProvidesSpecularTerm<M
 template <class M, class S = float>
 concept ReflectionModel = DeclaresReflectionTerms<M> && SpecularTermIfDeclared<M, S>;
 
+/// Optional: a model whose specular factor depends on L and V only through a half vector
+/// H = half_vector(L, V) says so by providing both halves of specular_term, so that
+/// specular_term(N, L, V) == specular_from_half(N, half_vector(L, V)). The equation then
+/// computes H once per draw for lights at infinity seen by a viewer at infinity (L and V are
+/// constant there) instead of once per point; the result is the same bits.
+template <class M, class S>
+concept SplitsHalfVector = ProvidesSpecularTerm<M, S> && requires(const M& m, const vec3<S>& v, S s, exact_math math) {
+    { m.half_vector(v, v, math) } -> std::same_as<vec3<S>>;
+    { m.specular_from_half(v, v, s, math) } -> std::convertible_to<S>;
+};
+
 /// Lambert (seed items 2-3): I = I_a k_a + I_p k_d (N.L), no specular, so no power is ever
 /// computed in a Lambert renderer.
 struct lambert {
@@ -58,17 +69,27 @@ struct phong {
 };
 
 /// Blinn-Phong, what OpenGL's fixed function uses: (N.H)^n with H = normalize(L + V), N.H
-/// clamped to [0, 1].
+/// clamped to [0, 1]. Splits into half_vector and specular_from_half (SplitsHalfVector).
 struct blinn_phong {
     static constexpr bool reflects_ambient = true;
     static constexpr bool reflects_diffuse = true;
     static constexpr bool reflects_specular = true;
 
+    /// H = normalize(L + V) (0 when L = -V).
+    template <class V, class Math>
+    constexpr V half_vector(const V& light_vector, const V& view_vector, const Math& math) const noexcept {
+        return safe_normalize(light_vector + view_vector, math);
+    }
+    /// (N.H)^n with N.H clamped to [0, 1].
+    template <class V, class Math>
+    constexpr scalar_of<V> specular_from_half(const V& normal, const V& half, scalar_of<V> shininess,
+                                              const Math& math) const noexcept {
+        return math.pow(detail::unit_clamp(dot3(normal, half)), shininess);
+    }
     template <class V, class Math>
     constexpr scalar_of<V> specular_term(const V& normal, const V& light_vector, const V& view_vector,
                                          scalar_of<V> shininess, const Math& math) const noexcept {
-        const V half_vector = safe_normalize(light_vector + view_vector, math);
-        return math.pow(detail::unit_clamp(dot3(normal, half_vector)), shininess);
+        return specular_from_half(normal, half_vector(light_vector, view_vector, math), shininess, math);
     }
 };
 
@@ -81,5 +102,7 @@ struct emissive {
 
 static_assert(ReflectionModel<lambert> && ReflectionModel<phong> && ReflectionModel<blinn_phong> &&
               ReflectionModel<emissive> && ReflectionModel<blinn_phong, double>);
+static_assert(SplitsHalfVector<blinn_phong, float> && SplitsHalfVector<blinn_phong, double> &&
+              !SplitsHalfVector<phong, float>);
 
 } // namespace illum
