@@ -1206,3 +1206,24 @@ TEST_CASE("Span arrays are bounds-checked: out-of-range elements are INVALID_VAL
     CHECK(a.read_pixels() == b.read_pixels());
     CHECK(b.get_error() == NO_ERROR);
 }
+
+TEST_CASE("COLOR_MATERIAL with a non-finite current colour: no throw, no NaN pixel", "[gl]") {
+    // glColor accepts any value and COLOR_MATERIAL copies it into the material; lighting then
+    // saturates it (+-Inf -> +-FLT_MAX, NaN -> 0) and the result is clamped to [0, 1]
+    const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+    for (enum_type mode : {EMISSION, AMBIENT, DIFFUSE, SPECULAR, AMBIENT_AND_DIFFUSE}) {
+        probe_context gl;
+        gl.enable(LIGHTING);
+        gl.enable(LIGHT0);
+        gl.color_material(FRONT, mode);
+        gl.enable(COLOR_MATERIAL);
+        gl.color4f(nan, inf, -inf, nan);
+        CHECK(std::isinf(mat4get(gl, FRONT, mode == EMISSION ? EMISSION : mode == SPECULAR ? SPECULAR : DIFFUSE == mode ? DIFFUSE : AMBIENT)[1]));
+        CHECK_NOTHROW(gl.flat_colour({0, 0, 0}, {0, 0, 1}));
+        const auto c = gl.pixel(8, 1);
+        INFO("mode " << mode);
+        for (int k = 0; k < 4; ++k) CHECK((c[std::size_t(k)] >= 0.f && c[std::size_t(k)] <= 1.f));
+        CHECK(c[2] == 0.f); // -Inf in any tracked term drives blue to 0
+        CHECK(gl.get_error() == NO_ERROR);
+    }
+}

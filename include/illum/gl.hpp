@@ -232,8 +232,13 @@ using gl_material_pair = std::array<gl_material_state, 2>;
 
 /// Componentwise positive part max(c, 0) and negative part max(-c, 0) of a signed colour:
 /// c = positive - negative, both non-negative (so valid for the core's lights and materials).
+/// Saturated to FLT_MAX, NaN -> 0: the colours materialfv / lightfv store are finite, but
+/// glColor accepts any value and COLOR_MATERIAL copies it into the material.
+inline float gl_positive_part(float x) noexcept {
+    return x > 0.f ? (x < std::numeric_limits<float>::max() ? x : std::numeric_limits<float>::max()) : 0.f;
+}
 inline rgba_f gl_positive_part(const glm::vec4& v) noexcept {
-    return rgba_f{{v.x > 0.f ? v.x : 0.f, v.y > 0.f ? v.y : 0.f, v.z > 0.f ? v.z : 0.f, v.w > 0.f ? v.w : 0.f}};
+    return rgba_f{{gl_positive_part(v.x), gl_positive_part(v.y), gl_positive_part(v.z), gl_positive_part(v.w)}};
 }
 inline rgba_f gl_negative_part(const glm::vec4& v) noexcept { return gl_positive_part(-v); }
 /// True when a lit channel (r, g, b) is negative; alpha never enters the lit sums.
@@ -312,9 +317,11 @@ namespace illum::gl {
 /// Colours are signed as in GL (negative lights subtract; only the lit result is clamped):
 /// the core lights and materials hold non-negative intensities, so each draw lights with
 /// their positive and negative parts and combines the products (see light_group), one
-/// shader when nothing is negative. materialfv / materialf are allowed between begin and end
-/// (each vertex keeps the material current when it was issued); COLOR_MATERIAL (2.14.3) and
-/// colour arrays are supported.
+/// shader when nothing is negative. (Exact, since the sum is bilinear per term; it keeps the
+/// core's non-negative invariant and one copy of the equation, where a signed colour path
+/// would duplicate it.) materialfv / materialf are allowed between begin and end (each vertex
+/// keeps the material current when it was issued); COLOR_MATERIAL (2.14.3) and colour arrays
+/// are supported.
 /// Departures (documented, deliberate):
 /// - non-finite colours (NaN, Inf) and positions are INVALID_VALUE, so no NaN reaches a pixel;
 /// - a zero spot direction with a cutoff below 180 makes the light contribute nothing;
@@ -326,7 +333,10 @@ namespace illum::gl {
 /// takes a span of indices; the raw-pointer forms stay unchecked, as in GL.
 /// Implementation-dependent choices: QUADS follow the provoking-vertex convention (4i-3 under
 /// FIRST_VERTEX_CONVENTION; QUADS_FOLLOW_PROVOKING_VERTEX_CONVENTION reads 1, Mesa says 0);
-/// quad split diagonals as llvmpipe (see assemble()); matrix stacks 32 deep.
+/// quad split diagonals as llvmpipe (see assemble()); matrix stacks 32 deep; materialfv on a
+/// parameter that COLOR_MATERIAL tracks is ignored while it is enabled (as Mesa); after a draw
+/// with NORMAL_ARRAY / COLOR_ARRAY the current normal, colour and material are left unchanged
+/// (GL: undefined).
 /// Verified pixel by pixel against Mesa llvmpipe in tests/gl_conformance_test.cpp.
 /// `MaxLights` is the number of lights (GL requires >= 8).
 template <std::size_t MaxLights = 8>
@@ -750,8 +760,10 @@ public:
     /// colour and material. Outside begin/end GL leaves the effect undefined; here it is ignored.
     void vertex4f(float x, float y, float z, float w) {
         if (!in_begin_) return;
-        if (material_dirty_) {
-            if (batch_materials_.back() != materials_) batch_materials_.push_back(materials_);
+        if (material_dirty_) { // a new snapshot, or a rewrite of the last one if no vertex uses it yet
+            const bool used = !batch_.empty() && batch_.back().material == batch_materials_.size() - 1;
+            if (!used) batch_materials_.back() = materials_;
+            else if (batch_materials_.back() != materials_) batch_materials_.push_back(materials_);
             material_dirty_ = false;
         }
         batch_.push_back({glm::vec4(x, y, z, w), current_normal_, current_colour_,
@@ -1127,6 +1139,9 @@ private:
         for (std::size_t i = 0; i < MaxLights; ++i) {
             if (!light_enabled_[i]) continue;
             const detail::gl_light_state& l = lights_[i];
+            if (negative && !detail::gl_has_negative_rgb(l.ambient) && !detail::gl_has_negative_rgb(l.diffuse) &&
+                !detail::gl_has_negative_rgb(l.specular))
+                continue; // nothing to subtract: L- = 0 for this light
             const rgba_f a = part(l.ambient), d = part(l.diffuse), s = part(l.specular);
             const glm::vec3 dir = l.spot_direction;
             const bool has_dir = glm::dot(dir, dir) > 0.f;

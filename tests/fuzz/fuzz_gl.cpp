@@ -1,9 +1,11 @@
-// libFuzzer target: byte-decoded sequences of OpenGL facade calls (caps, lights, materials, matrices, viewport, immediate mode, vertex arrays, clear, read_pixels) on illum::gl::context, aborting on a non-finite or out-of-range colour/depth buffer value, a read_pixels write outside the requested rectangle, or an invalid get_error code.
+// libFuzzer target: byte-decoded sequences of OpenGL facade calls (caps, signed lights and materials, glMaterial inside begin/end, COLOR_MATERIAL, matrices, viewport, immediate mode, vertex/normal/colour arrays raw and span-checked with out-of-range indices, clear, read_pixels) on illum::gl::context, aborting on a non-finite or out-of-range colour/depth buffer value, a read_pixels write outside the requested rectangle, an invalid get_error code, or a checked draw that was not refused.
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <span>
 #include <vector>
 
 #include <illum/gl.hpp>
@@ -34,7 +36,9 @@ g::enum_type any_enum(fuzz::byte_source& in) {
         g::FRONT_AND_BACK, g::CW, g::CCW, g::FLAT, g::SMOOTH, g::FIRST_VERTEX_CONVENTION,
         g::LAST_VERTEX_CONVENTION, g::NEVER, g::LESS, g::EQUAL, g::LEQUAL, g::GREATER, g::NOTEQUAL, g::GEQUAL,
         g::ALWAYS, g::MODELVIEW, g::PROJECTION, g::VERTEX_ARRAY, g::NORMAL_ARRAY, g::UNSIGNED_BYTE,
-        g::UNSIGNED_SHORT, g::UNSIGNED_INT, g::FLOAT, g::RGBA};
+        g::UNSIGNED_SHORT, g::UNSIGNED_INT, g::FLOAT, g::RGBA,
+        // appended (the seeds index the list above): COLOR_MATERIAL and colour arrays
+        g::COLOR_MATERIAL, g::COLOR_ARRAY, g::COLOR_MATERIAL_FACE, g::COLOR_MATERIAL_PARAMETER};
     const std::uint8_t b = in.byte();
     if (b == 0xFFu) return in.raw<g::enum_type>();
     return known[b % (sizeof(known) / sizeof(known[0]))];
@@ -78,11 +82,27 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (float& n : normals) n = in.number();
     ctx.vertex_pointer(3, g::FLOAT, 0, positions);
     ctx.normal_pointer(g::FLOAT, 0, normals);
+    // colours (rgba) for the colour array, filled by op 26; the raw pointers always cover
+    // array_vertices elements, so raw draws use indices below it. Span arrays (op 27) are
+    // checked: which of the three are spans is tracked here, and only draws whose every
+    // enabled array is checked may use indices beyond array_vertices.
+    float colours[array_vertices * 4] = {};
+    ctx.color_pointer(4, g::FLOAT, 0, colours);
+    bool checked[3] = {false, false, false}; // vertex, normal, colour
+    struct span_shape {
+        int size = 0, stride = 0; // stride in bytes as given (0 = packed)
+        std::size_t floats = 0;
+        /// Element k lies inside the span (the facade's rule, restated).
+        bool holds(std::uint64_t k) const {
+            const std::uint64_t step = stride == 0 ? std::uint64_t(size) * 4 : std::uint64_t(stride);
+            return k * step + std::uint64_t(size) * 4 <= std::uint64_t(floats) * 4;
+        }
+    } shape[3];
 
     int ops = 0;
     while (!in.exhausted() && ops++ < 256) {
         float v[16];
-        switch (in.byte() % 24u) {
+        switch (in.byte() % 32u) {
         case 0: ctx.enable(any_enum(in)); break;
         case 1: ctx.disable(any_enum(in)); break;
         case 2: {
@@ -218,6 +238,149 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         case 22: {
             const float r = in.number(), gr = in.number(), b = in.number(), a = in.number();
             ctx.color4f(r, gr, b, a);
+            break;
+        }
+        case 24: { // a primitive with glMaterial / glColor changes between its vertices
+            ctx.begin(g::TRIANGLES + in.byte() % 6u);
+            const int n = in.byte() % 10;
+            for (int i = 0; i < n; ++i) {
+                const std::uint8_t b = in.byte();
+                if (b & 1u) {
+                    const g::enum_type face = (b & 2u) ? any_enum(in) : g::FRONT_AND_BACK, pname = any_enum(in);
+                    for (int k = 0; k < 4; ++k) v[k] = in.number();
+                    ctx.materialfv(face, pname, v);
+                }
+                if (b & 4u) ctx.materialf(g::FRONT + in.byte() % 5u, g::SHININESS, in.number());
+                if (b & 8u) {
+                    const float r = in.number(), gr = in.number(), bl = in.number(), a = in.number();
+                    ctx.color4f(r, gr, bl, a);
+                }
+                if (b & 16u) ctx.light_modeli(g::LIGHT_MODEL_TWO_SIDE, 1); // refused inside: INVALID_OPERATION
+                const int k = in.byte() % array_vertices;
+                ctx.normal3f(normals[3 * k], normals[3 * k + 1], normals[3 * k + 2]);
+                ctx.vertex3f(positions[3 * k], positions[3 * k + 1], positions[3 * k + 2]);
+            }
+            if (in.byte() & 1u) ctx.end();
+            break;
+        }
+        case 25: { // COLOR_MATERIAL: face and mode, usually valid
+            const std::uint8_t b = in.byte();
+            static constexpr g::enum_type faces[] = {g::FRONT, g::BACK, g::FRONT_AND_BACK};
+            static constexpr g::enum_type modes[] = {g::EMISSION, g::AMBIENT, g::DIFFUSE, g::SPECULAR,
+                                                     g::AMBIENT_AND_DIFFUSE};
+            const g::enum_type face = (b & 1u) ? any_enum(in) : faces[in.byte() % 3u];
+            const g::enum_type mode = (b & 2u) ? any_enum(in) : modes[in.byte() % 5u];
+            ctx.color_material(face, mode);
+            if (b & 4u) ctx.enable(g::COLOR_MATERIAL);
+            if (b & 8u) ctx.disable(g::COLOR_MATERIAL);
+            int q[4] = {};
+            ctx.get_integerv(g::COLOR_MATERIAL_FACE, q);
+            ctx.get_integerv(g::COLOR_MATERIAL_PARAMETER, q);
+            // (a tracked parameter holds the current colour, which glColor lets be anything)
+            float m[4] = {};
+            static constexpr g::enum_type params[] = {g::AMBIENT, g::DIFFUSE, g::SPECULAR, g::EMISSION};
+            ctx.get_materialfv(g::FRONT + in.byte() % 2u, params[in.byte() % 4u], m);
+            break;
+        }
+        case 26: { // the raw colour array: contents, size 3 or 4, client state
+            for (float& c : colours) c = in.number();
+            const std::uint8_t b = in.byte();
+            ctx.color_pointer(3 + (b & 1u), g::FLOAT, 0, colours); // stride 0: 8 elements of either size fit
+            checked[2] = false;
+            if (b & 2u) ctx.enable_client_state(g::COLOR_ARRAY); else ctx.disable_client_state(g::COLOR_ARRAY);
+            break;
+        }
+        case 27: { // span (checked) arrays over a prefix of the buffers, any stride
+            const std::uint8_t b = in.byte();
+            const int elem = 2 + in.byte() % 3, stride = (in.byte() & 1u) ? 0 : in.byte() % 40;
+            const std::size_t length = in.byte() % (array_vertices * 4 + 1);
+            const std::size_t short_length = std::min<std::size_t>(length, 24);
+            const std::size_t which = b % 3u;
+            span_shape set{};
+            switch (which) {
+            case 0:
+                ctx.vertex_pointer(elem, g::FLOAT, stride, std::span<const float>(positions, short_length));
+                set = {elem, stride, short_length};
+                break;
+            case 1:
+                ctx.normal_pointer(g::FLOAT, stride, std::span<const float>(normals, short_length));
+                set = {3, stride, short_length};
+                break;
+            default:
+                ctx.color_pointer(3 + elem % 2, g::FLOAT, stride, std::span<const float>(colours, length));
+                set = {3 + elem % 2, stride, length};
+                break;
+            }
+            // refused inside begin/end (INVALID_OPERATION): the previous array stays
+            if (ctx.get_error() == g::NO_ERROR) {
+                checked[which] = true;
+                shape[which] = set;
+            }
+            if (b & 8u) ctx.enable_client_state(g::COLOR_ARRAY);
+            break;
+        }
+        case 28: { // draws with indices beyond the arrays: allowed only when every array read is checked
+            const bool safe = checked[0] && (checked[1] || !ctx.is_enabled(g::NORMAL_ARRAY)) &&
+                              (checked[2] || !ctx.is_enabled(g::COLOR_ARRAY));
+            const g::enum_type mode = g::enum_type(in.byte() % 10u);
+            const std::uint8_t b = in.byte();
+            if (!safe) break;
+            const std::size_t count = in.byte() % 13;
+            std::uint32_t i32[12];
+            std::uint16_t i16[12];
+            std::uint8_t i8[12];
+            for (std::size_t i = 0; i < 12; ++i) {
+                const std::uint32_t k = (b & 4u) ? in.raw<std::uint32_t>() : in.byte();
+                i32[i] = k; i16[i] = std::uint16_t(k); i8[i] = std::uint8_t(k);
+            }
+            std::uint64_t largest = 0;
+            bool any = count > 0;
+            const std::size_t pixels = std::size_t(ctx.width()) * std::size_t(ctx.height());
+            const std::vector<rgba_f> before(ctx.colour_buffer().data(), ctx.colour_buffer().data() + pixels);
+            switch (b % 4u) {
+            case 0:
+                ctx.draw_elements(mode, std::span<const std::uint32_t>(i32, count));
+                for (std::size_t i = 0; i < count; ++i) largest = std::max<std::uint64_t>(largest, i32[i]);
+                break;
+            case 1:
+                ctx.draw_elements(mode, std::span<const std::uint16_t>(i16, count));
+                for (std::size_t i = 0; i < count; ++i) largest = std::max<std::uint64_t>(largest, i16[i]);
+                break;
+            case 2:
+                ctx.draw_elements(mode, int(count), g::UNSIGNED_BYTE, i8);
+                for (std::size_t i = 0; i < count; ++i) largest = std::max<std::uint64_t>(largest, i8[i]);
+                break;
+            default: {
+                const int first = in.byte(), n = in.byte();
+                ctx.draw_arrays(mode, first, n);
+                any = n > 0;
+                largest = std::uint64_t(first + n - 1);
+                break;
+            }
+            }
+            // a draw reaching an element outside a checked array is refused and draws nothing
+            const bool outside = any && ctx.is_enabled(g::VERTEX_ARRAY) &&
+                                 (!shape[0].holds(largest) || (ctx.is_enabled(g::NORMAL_ARRAY) && !shape[1].holds(largest)) ||
+                                  (ctx.is_enabled(g::COLOR_ARRAY) && !shape[2].holds(largest)));
+            const g::enum_type e = ctx.get_error();
+            if (e == g::INVALID_OPERATION) break; // inside begin/end: refused, nothing drawn
+            if (outside != (e == g::INVALID_VALUE)) fail("checked draw: INVALID_VALUE iff an element is outside", e, double(largest));
+            if (outside && !std::equal(before.begin(), before.end(), ctx.colour_buffer().data()))
+                fail("checked draw refused but pixels changed", 0, double(largest));
+            break;
+        }
+        case 29: { // signed scene ambient and light colours in a small range (subtractive lights)
+            for (int i = 0; i < 4; ++i) v[i] = float(static_cast<std::int8_t>(in.byte())) / 32.f;
+            const std::uint8_t b = in.byte();
+            if (b & 1u) ctx.light_modelfv(g::LIGHT_MODEL_AMBIENT, v);
+            else ctx.lightfv(any_light(in), g::AMBIENT + in.byte() % 3u, v);
+            break;
+        }
+        case 30: { // client state of all three arrays
+            const std::uint8_t b = in.byte();
+            if (b & 1u) ctx.enable_client_state(g::VERTEX_ARRAY); else ctx.disable_client_state(g::VERTEX_ARRAY);
+            if (b & 2u) ctx.enable_client_state(g::NORMAL_ARRAY); else ctx.disable_client_state(g::NORMAL_ARRAY);
+            if (b & 4u) ctx.enable_client_state(g::COLOR_ARRAY); else ctx.disable_client_state(g::COLOR_ARRAY);
             break;
         }
         default: { // read_pixels into a buffer with guard bytes on both sides
