@@ -971,7 +971,8 @@ private:
         }
         /// Element `index` (memcpy: a stride need not keep floats aligned).
         void read(std::uint32_t index, float* out) const noexcept {
-            std::memcpy(out, data + std::size_t(index) * std::size_t(stride), std::size_t(size) * sizeof(float));
+            const unsigned char* p = data + std::size_t(index) * std::size_t(stride);
+            for (int k = 0; k < size; ++k) std::memcpy(out + k, p + std::size_t(k) * sizeof(float), sizeof(float));
         }
     };
     static array_source make_source(int size, int stride, const void* pointer) noexcept {
@@ -1083,7 +1084,8 @@ private:
             return record(INVALID_VALUE);
         if (!vertex_array_.data) return;
         const bool read_normals = normals && normal_array_.data, read_colours = colours && color_array_.data;
-        std::vector<vertex_in> verts(unique.size());
+        std::vector<vertex_in> verts;
+        verts.reserve(unique.size());
         std::vector<detail::gl_material_pair> mats(1, materials_);
         for (std::size_t i = 0; i < unique.size(); ++i) {
             float p[4] = {0, 0, 0, 1};
@@ -1103,7 +1105,7 @@ private:
                 if (pair != mats.back()) mats.push_back(pair);
                 m = std::uint32_t(mats.size() - 1);
             }
-            verts[i] = {glm::vec4(p[0], p[1], p[2], p[3]), n, c, m};
+            verts.push_back({glm::vec4(p[0], p[1], p[2], p[3]), n, c, m});
         }
         std::vector<std::uint32_t> seq(order.size());
         for (std::size_t i = 0; i < seq.size(); ++i)
@@ -1224,10 +1226,11 @@ private:
     /// light of the sets, split likewise. A product whose parts are zero is not evaluated, so
     /// a non-negative scene costs one shader. The primary alpha is m's diffuse alpha, set
     /// after the sums; the SINGLE / SEPARATE clamps act on the signed sums (combine).
+    /// `ids` null means every vertex 0 .. count-1 (a draw with one material).
     template <class ViewerT>
-    void light_group(const signed_lights& lights, const detail::gl_material_state& m, std::span<const std::uint32_t> ids,
-                     const std::vector<glm::vec3>& eye, const std::vector<glm::vec3>& normals, float sign, int face,
-                     std::vector<detail::gl_varying>& out) const {
+    void light_group(const signed_lights& lights, const detail::gl_material_state& m, const std::uint32_t* ids,
+                     std::size_t count, const std::vector<glm::vec3>& eye, const std::vector<glm::vec3>& normals,
+                     float sign, int face, std::vector<detail::gl_varying>& out) const {
         using shader_type = decltype(make_shader(std::declval<material<rgba_f>>(), lights.positive,
                                                  detail::gl_blinn_phong{}, ViewerT{}));
         const bool material_negative = detail::gl_has_negative_rgb(m);
@@ -1242,7 +1245,8 @@ private:
         }
         const bool separate = color_control_ == SEPARATE_SPECULAR_COLOR;
         const float alpha = m.diffuse.w;
-        for (const std::uint32_t i : ids) {
+        for (std::size_t k = 0; k < count; ++k) {
+            const std::size_t i = ids ? ids[k] : k;
             const glm::vec3 n = normals[i] * sign;
             lit_color<rgba_f> parts = pp.shade_parts(eye[i], n);
             const auto subtract = [&](const shader_type& sh, float s) {
@@ -1267,6 +1271,13 @@ private:
                         std::vector<detail::gl_varying>& out) const {
         signed_lights lights{build_lights(false), {}, lights_have_negative()};
         if (lights.has_negative) lights.negative = build_lights(true);
+        if (mats.size() == 1) {
+            light_group<ViewerT>(lights, mats[0][0], nullptr, verts.size(), eye, normals, 1.f, 0, out);
+            if (two_side_) light_group<ViewerT>(lights, mats[0][1], nullptr, verts.size(), eye, normals, -1.f, 1, out);
+            else
+                for (detail::gl_varying& v : out) v.c[1] = v.c[0];
+            return;
+        }
         // vertex ids ordered by material (counting sort), so each material is bound once
         std::vector<std::uint32_t> start(mats.size() + 1, 0), ids(verts.size());
         for (const vertex_in& v : verts) ++start[v.material + 1];
@@ -1275,11 +1286,12 @@ private:
         for (std::size_t i = 0; i < verts.size(); ++i) ids[fill[verts[i].material]++] = std::uint32_t(i);
         for (std::size_t k = 0; k < mats.size(); ++k) {
             if (start[k] == start[k + 1]) continue;
-            const std::span<const std::uint32_t> group(ids.data() + start[k], start[k + 1] - start[k]);
-            light_group<ViewerT>(lights, mats[k][0], group, eye, normals, 1.f, 0, out);
-            if (two_side_) light_group<ViewerT>(lights, mats[k][1], group, eye, normals, -1.f, 1, out);
+            const std::uint32_t* group = ids.data() + start[k];
+            const std::size_t count = start[k + 1] - start[k];
+            light_group<ViewerT>(lights, mats[k][0], group, count, eye, normals, 1.f, 0, out);
+            if (two_side_) light_group<ViewerT>(lights, mats[k][1], group, count, eye, normals, -1.f, 1, out);
             else
-                for (const std::uint32_t i : group) out[i].c[1] = out[i].c[0];
+                for (std::size_t j = 0; j < count; ++j) out[group[j]].c[1] = out[group[j]].c[0];
         }
     }
 
