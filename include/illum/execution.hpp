@@ -152,39 +152,23 @@ void parallel_for(unsigned workers, std::size_t n, const F& body) {
 /// The pixel rectangle [column_begin, column_end) x [row_begin, row_end) a triangle can write
 /// within ctx's scissor: false when raster_one certainly writes nothing (non-finite corner,
 /// all corners outside one view-volume plane, zero snapped area, no pixel centre in its box,
-/// culled). Same computations as raster_one's unclipped path; triangles that need clipping
-/// get the whole scissor rectangle. The box is widened by one pixel on each side as a margin.
+/// culled): raster_one's own classify_triangle; triangles that need clipping get the whole
+/// scissor rectangle. The box is widened by one pixel on each side as a margin.
 template <class V>
 bool triangle_pixel_box(const raster_context& ctx, const clip_vertex<V>& a, const clip_vertex<V>& b,
                         const clip_vertex<V>& c, int box[4]) noexcept {
-    if (!finite4(a.position) || !finite4(b.position) || !finite4(c.position)) return false;
-    const unsigned code_a = outcode(a.position), code_b = outcode(b.position), code_c = outcode(c.position);
-    if (code_a & code_b & code_c) return false;
-    const glm::vec4* pos[3] = {&a.position, &b.position, &c.position};
-    bool simple = ((code_a | code_b | code_c) & 0x30u) == 0;
-    for (int i = 0; i < 3 && simple; ++i) {
-        const glm::vec4& p = *pos[i];
-        const double w = p.w;
-        simple = w >= min_clip_w && std::abs(double(p.x)) <= ctx.guard_x * w && std::abs(double(p.y)) <= ctx.guard_y * w;
-    }
-    if (!simple) {
+    const glm::vec4* const pos[3] = {&a.position, &b.position, &c.position};
+    direct_triangle direct;
+    const triangle_path path = classify_triangle(ctx, pos, direct);
+    if (path == triangle_path::rejected) return false;
+    if (path == triangle_path::clipped) {
         box[0] = ctx.column_begin;
         box[1] = ctx.column_end;
         box[2] = ctx.row_begin;
         box[3] = ctx.row_end;
         return true;
     }
-    window_vertex win[3];
-    for (int i = 0; i < 3; ++i) {
-        const glm::vec4& p = *pos[i];
-        const float inv_w = 1.0f / p.w;
-        win[i] = {p.x * inv_w * ctx.scale_x + ctx.offset_x, p.y * inv_w * ctx.scale_y + ctx.offset_y,
-                  p.z * inv_w * ctx.scale_z + ctx.offset_z, inv_w};
-    }
-    fixed_triangle tri;
-    std::int64_t cross = 0;
-    if (!snap_triangle(ctx, win, tri, cross)) return false;
-    if (!survives_cull(ctx.cull, is_front_facing(ctx, double(cross)))) return false;
+    const fixed_triangle& tri = direct.tri;
     box[0] = std::max(tri.column_begin - 1, ctx.column_begin);
     box[1] = std::min(tri.column_end + 1, ctx.column_end);
     box[2] = std::max(tri.row_begin - 1, ctx.row_begin);

@@ -336,13 +336,14 @@ inline bool trim_span(std::int64_t e, std::int64_t step, int first, int& begin, 
     return begin < end;
 }
 
-/// Fills one snapped triangle: the hot loop. Edge functions are exact 64-bit integers
-/// stepped per pixel; a centre on an edge is inside only when the rule owns that edge.
-template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Overflow>
-void fill_triangle(const Program& program, const typename Program::triangle_state& state, const raster_context& ctx,
-                   const fixed_triangle& tri, const window_vertex* win, const typename Program::varying* const* vars,
-                   const render_target<typename Program::colour_type>& target, const Overflow& overflow) {
-    using V = typename Program::varying;
+/// Walks one snapped triangle: the hot loop. Edge functions are exact 64-bit integers
+/// stepped per pixel; a centre on an edge is inside only when the rule owns that edge. Each
+/// covered pixel that passes the depth test (which writes its depth) is handed to
+/// emit(destination pixel, interpolated varying). fill_triangle shades it at once, the SIMD
+/// fragment queue (simd_raster.hpp) stores it for a batch: both see the same fragments.
+template <DepthTest Depth, Interpolation Interp, bool HasDepth, class V, class Pixel, class Emit>
+void for_each_fragment(const raster_context& ctx, const fixed_triangle& tri, const window_vertex* win,
+                       const V* const* vars, const render_target<Pixel>& target, Emit&& emit) {
     const int bits = ctx.subpixel_bits;
     // edge k is opposite corner k: from corner k+1 to corner k+2; its value weights corner k
     std::int64_t step_x[3], step_y[3], bias[3], origin[3];
@@ -397,7 +398,7 @@ void fill_triangle(const Program& program, const typename Program::triangle_stat
             e1 += sx1 * skipped;
             e2 += sx2 * skipped;
         }
-        typename Program::colour_type* colour_row = target.colour.row(row);
+        Pixel* colour_row = target.colour.row(row);
         [[maybe_unused]] float* depth_row = nullptr;
         if constexpr (HasDepth) depth_row = target.depth.row(row);
         for (int column = begin; column < end; ++column, e0 += sx0, e1 += sx1, e2 += sx2) {
@@ -410,10 +411,21 @@ void fill_triangle(const Program& program, const typename Program::triangle_stat
                 depth_row[column] = z;
             }
             const std::array<float, 3> w = Interp::weights(b, inv_w);
-            const V varying = v0 * w[0] + v1 * w[1] + v2 * w[2];
-            colour_row[column] = overflow.map(program.fragment(state, varying));
+            emit(colour_row + column, v0 * w[0] + v1 * w[1] + v2 * w[2]);
         }
     }
+}
+
+/// Fills one snapped triangle, shading each fragment as it is found.
+template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Overflow>
+void fill_triangle(const Program& program, const typename Program::triangle_state& state, const raster_context& ctx,
+                   const fixed_triangle& tri, const window_vertex* win, const typename Program::varying* const* vars,
+                   const render_target<typename Program::colour_type>& target, const Overflow& overflow) {
+    using V = typename Program::varying;
+    for_each_fragment<Depth, Interp, HasDepth>(ctx, tri, win, vars, target,
+                                               [&](typename Program::colour_type* pixel, const V& varying) {
+                                                   *pixel = overflow.map(program.fragment(state, varying));
+                                               });
 }
 
 /// Fills one snapped triangle with the program's own fill when it provides one (a type
@@ -442,6 +454,45 @@ inline unsigned outcode(const glm::vec4& p) noexcept {
            unsigned(p.z < -p.w) << 4 | unsigned(p.z > p.w) << 5;
 }
 
+/// How raster_one treats a triangle (also used to bin triangles into tiles, execution.hpp).
+enum class triangle_path { rejected, direct, clipped };
+
+/// A triangle drawn without clipping: window vertices, its snapped form and its facing.
+struct direct_triangle {
+    window_vertex win[3];
+    fixed_triangle tri;
+    bool front = true;
+};
+
+/// Rejects a triangle that certainly writes nothing (a non-finite corner, all corners outside
+/// one view-volume plane; unclipped: zero snapped area or culled), sends it to the clipper
+/// when a corner is beyond the near/far planes, below w = min_clip_w or outside the guard band,
+/// and otherwise transforms, snaps and classifies it into `out`.
+inline triangle_path classify_triangle(const raster_context& ctx, const glm::vec4* const pos[3],
+                                       direct_triangle& out) noexcept {
+    if (!finite4(*pos[0]) || !finite4(*pos[1]) || !finite4(*pos[2])) return triangle_path::rejected;
+    const unsigned code_a = outcode(*pos[0]), code_b = outcode(*pos[1]), code_c = outcode(*pos[2]);
+    if (code_a & code_b & code_c) return triangle_path::rejected; // entirely outside one plane
+    bool simple = ((code_a | code_b | code_c) & 0x30u) == 0;
+    for (int i = 0; i < 3 && simple; ++i) {
+        const glm::vec4& p = *pos[i];
+        const double w = p.w;
+        simple = w >= min_clip_w && std::abs(double(p.x)) <= ctx.guard_x * w && std::abs(double(p.y)) <= ctx.guard_y * w;
+    }
+    if (!simple) return triangle_path::clipped;
+    for (int i = 0; i < 3; ++i) {
+        const glm::vec4& p = *pos[i];
+        const float inv_w = 1.0f / p.w;
+        out.win[i] = {p.x * inv_w * ctx.scale_x + ctx.offset_x, p.y * inv_w * ctx.scale_y + ctx.offset_y,
+                      p.z * inv_w * ctx.scale_z + ctx.offset_z, inv_w};
+    }
+    std::int64_t cross = 0;
+    if (!snap_triangle(ctx, out.win, out.tri, cross)) return triangle_path::rejected;
+    out.front = is_front_facing(ctx, double(cross));
+    if (!survives_cull(ctx.cull, out.front)) return triangle_path::rejected;
+    return triangle_path::direct;
+}
+
 /// The whole pipeline for one triangle: reject, clip if needed, transform, snap, cull,
 /// setup once, fill each piece.
 template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Overflow>
@@ -450,36 +501,19 @@ void raster_one(const Program& program, const raster_context& ctx, const clip_ve
                 int provoking_slot, const render_target<typename Program::colour_type>& target,
                 const Overflow& overflow) {
     using V = typename Program::varying;
-    if (!finite4(a.position) || !finite4(b.position) || !finite4(c.position)) return;
-    const unsigned code_a = outcode(a.position), code_b = outcode(b.position), code_c = outcode(c.position);
-    if (code_a & code_b & code_c) return; // entirely outside one plane
-    const glm::vec4* pos[3] = {&a.position, &b.position, &c.position};
+    const glm::vec4* const pos[3] = {&a.position, &b.position, &c.position};
     const V* original[3] = {&a.varying, &b.varying, &c.varying};
-
-    bool simple = ((code_a | code_b | code_c) & 0x30u) == 0;
-    for (int i = 0; i < 3 && simple; ++i) {
-        const glm::vec4& p = *pos[i];
-        const double w = p.w;
-        simple = w >= min_clip_w && std::abs(double(p.x)) <= ctx.guard_x * w && std::abs(double(p.y)) <= ctx.guard_y * w;
-    }
-
-    if (simple) {
-        window_vertex win[3];
-        for (int i = 0; i < 3; ++i) {
-            const glm::vec4& p = *pos[i];
-            const float inv_w = 1.0f / p.w;
-            win[i] = {p.x * inv_w * ctx.scale_x + ctx.offset_x, p.y * inv_w * ctx.scale_y + ctx.offset_y,
-                      p.z * inv_w * ctx.scale_z + ctx.offset_z, inv_w};
-        }
-        fixed_triangle tri;
-        std::int64_t cross = 0;
-        if (!snap_triangle(ctx, win, tri, cross)) return;
-        const bool front = is_front_facing(ctx, double(cross));
-        if (!survives_cull(ctx.cull, front)) return;
-        const primitive<V> prim{{original[0], original[1], original[2]}, provoking_slot, front};
+    direct_triangle direct;
+    switch (classify_triangle(ctx, pos, direct)) {
+    case triangle_path::rejected: return;
+    case triangle_path::direct: {
+        const primitive<V> prim{{original[0], original[1], original[2]}, provoking_slot, direct.front};
         const typename Program::triangle_state state = program.setup(prim);
-        fill_with_program<Depth, Interp, HasDepth>(program, state, ctx, tri, win, original, target, overflow);
+        fill_with_program<Depth, Interp, HasDepth>(program, state, ctx, direct.tri, direct.win, original, target,
+                                                   overflow);
         return;
+    }
+    case triangle_path::clipped: break;
     }
 
     // clipping path: near, far, w >= epsilon, then the guard band when still needed

@@ -57,9 +57,8 @@ struct phong_fragment_queue {
     }
 };
 
-/// The fill of batched_phong_program: fill_triangle's coverage, depth test and interpolation
-/// (the same integer edge functions and the same float operations, so the same fragments,
-/// depths and varyings), each fragment queued instead of shaded at once.
+/// The fill of batched_phong_program: raster.hpp's for_each_fragment (the same coverage,
+/// depth test and interpolation as fill_triangle), each fragment queued instead of shaded.
 struct phong_batch_fill {
     template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Overflow>
     static void fill(const Program& program, const typename Program::triangle_state&, const raster_context& ctx,
@@ -67,71 +66,13 @@ struct phong_batch_fill {
                      const render_target<typename Program::colour_type>& target, const Overflow& overflow) {
         using V = typename Program::varying;
         auto& queue = program.queue;
-        const int bits = ctx.subpixel_bits;
-        std::int64_t step_x[3], step_y[3], bias[3], origin[3];
-        for (int k = 0; k < 3; ++k) {
-            const int i = (k + 1) % 3, j = (k + 2) % 3;
-            const std::int64_t dx = tri.x[j] - tri.x[i], dy = tri.y[j] - tri.y[i];
-            step_x[k] = -dy;
-            step_y[k] = dx;
-            origin[k] = -dx * tri.y[i] + dy * tri.x[i];
-            const bool owned = dy < 0 || (dy == 0 && (ctx.top_rule ? dx > 0 : dx < 0));
-            bias[k] = owned ? 0 : 1;
-        }
-        const float area = float(tri.twice_area);
-        const window_vertex& w0 = win[tri.slot[0]];
-        const window_vertex& w1 = win[tri.slot[1]];
-        const window_vertex& w2 = win[tri.slot[2]];
-        const V& v0 = *vars[tri.slot[0]];
-        const V& v1 = *vars[tri.slot[1]];
-        const V& v2 = *vars[tri.slot[2]];
-        double largest = w0.inv_w > w1.inv_w ? w0.inv_w : w1.inv_w;
-        largest = w2.inv_w > largest ? w2.inv_w : largest;
-        const auto scaled = [&](float inv_w) {
-            const double s = double(inv_w) / largest;
-            return float(s > min_scaled_inv_w ? s : min_scaled_inv_w);
-        };
-        const std::array<float, 3> inv_w{scaled(w0.inv_w), scaled(w1.inv_w), scaled(w2.inv_w)};
-        const float z0 = w0.z, z1 = w1.z, z2 = w2.z;
-        const float depth_min = ctx.depth_min, depth_max = ctx.depth_max;
-
-        const std::int64_t sx0 = step_x[0] << bits, sx1 = step_x[1] << bits, sx2 = step_x[2] << bits;
-        const bool trim = tri.column_end - tri.column_begin > 16;
-        for (int row = tri.row_begin; row < tri.row_end; ++row) {
-            const std::int64_t py = std::int64_t(row) << bits;
-            int begin = tri.column_begin, end = tri.column_end;
-            const std::int64_t px = std::int64_t(begin) << bits;
-            std::int64_t e0 = origin[0] + step_x[0] * px + step_y[0] * py;
-            std::int64_t e1 = origin[1] + step_x[1] * px + step_y[1] * py;
-            std::int64_t e2 = origin[2] + step_x[2] * px + step_y[2] * py;
-            if (trim) {
-                const int first = tri.column_begin;
-                if (!trim_span(e0 - bias[0], sx0, first, begin, end) || !trim_span(e1 - bias[1], sx1, first, begin, end) ||
-                    !trim_span(e2 - bias[2], sx2, first, begin, end))
-                    continue;
-                const std::int64_t skipped = begin - tri.column_begin;
-                e0 += sx0 * skipped;
-                e1 += sx1 * skipped;
-                e2 += sx2 * skipped;
-            }
-            typename Program::colour_type* colour_row = target.colour.row(row);
-            [[maybe_unused]] float* depth_row = nullptr;
-            if constexpr (HasDepth) depth_row = target.depth.row(row);
-            for (int column = begin; column < end; ++column, e0 += sx0, e1 += sx1, e2 += sx2) {
-                if (((e0 - bias[0]) | (e1 - bias[1]) | (e2 - bias[2])) < 0) continue;
-                const std::array<float, 3> b{float(e0) / area, float(e1) / area, float(e2) / area};
-                if constexpr (HasDepth) {
-                    float z = b[0] * z0 + b[1] * z1 + b[2] * z2;
-                    z = z < depth_min ? depth_min : (z > depth_max ? depth_max : z);
-                    if (!Depth::pass(z, depth_row[column])) continue;
-                    depth_row[column] = z;
-                }
-                const std::array<float, 3> w = Interp::weights(b, inv_w);
-                queue.point[queue.count] = v0 * w[0] + v1 * w[1] + v2 * w[2];
-                queue.destination[queue.count] = colour_row + column;
-                if (++queue.count == queue.lanes) queue.flush(*program.shader, overflow);
-            }
-        }
+        for_each_fragment<Depth, Interp, HasDepth>(ctx, tri, win, vars, target,
+                                                   [&](typename Program::colour_type* pixel, const V& varying) {
+                                                       queue.point[queue.count] = varying;
+                                                       queue.destination[queue.count] = pixel;
+                                                       if (++queue.count == queue.lanes)
+                                                           queue.flush(*program.shader, overflow);
+                                                   });
     }
 };
 
