@@ -72,6 +72,14 @@ def base_config(config):
     return config
 
 
+def full_hd_rows(times):
+    """(name, resolution, tessellation, lights, config) of the 1920x1080 benchmarks, sorted by name."""
+    for name in sorted(times):
+        p = parse_name(name)
+        if p and p[1] == "1920x1080":
+            yield (name,) + p[1:]
+
+
 def cpu_model():
     try:
         with open("/proc/cpuinfo") as f:
@@ -331,11 +339,7 @@ def main():
                   "speed-up; RMSE in 8-bit levels from the accuracy report):\n")
         md.append("| mesh | lights | configuration | time / exact | RMSE | RMSE of exact |")
         md.append("|---|---|---|---|---|---|")
-        for name in sorted(illum):
-            p = parse_name(name)
-            if not p or p[1] != "1920x1080":
-                continue
-            _, res, tess, lights, config = p
+        for name, res, tess, lights, config in full_hd_rows(illum):
             parts = config.split("_")
             if len(parts) < 3 or parts[1] != "float" or parts[2] in ("exact", "gl") or base_config(config) != config:
                 continue
@@ -355,11 +359,7 @@ def main():
         md.append("| mesh | lights | configuration | threads | ms/frame | time / base | RMSE | RMSE of base | "
                   "RMSE HDR | RMSE HDR of base | ratio vs llvmpipe |")
         md.append("|---|---|---|---|---|---|---|---|---|---|---|")
-        for name in sorted(illum):
-            p = parse_name(name)
-            if not p or p[1] != "1920x1080":
-                continue
-            _, res, tess, lights, config = p
+        for name, res, tess, lights, config in full_hd_rows(illum):
             base = base_config(config)
             if base == config:
                 continue
