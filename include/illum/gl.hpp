@@ -384,7 +384,8 @@ public:
     /// material parameters). Other caps, and the client arrays: INVALID_ENUM.
     void enable(enum_type cap) { set_cap(cap, true); }
     void disable(enum_type cap) { set_cap(cap, false); }
-    /// glIsEnabled (INVALID_ENUM and false for unknown caps).
+    /// glIsEnabled: the caps above, COLOR_MATERIAL and the client arrays VERTEX_ARRAY,
+    /// NORMAL_ARRAY, COLOR_ARRAY (INVALID_ENUM and false for unknown caps).
     bool is_enabled(enum_type cap) {
         if (bool* flag = cap_flag(cap)) return *flag;
         record(INVALID_ENUM);
