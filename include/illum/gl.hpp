@@ -257,16 +257,26 @@ struct gl_blinn_phong {
     static constexpr bool reflects_diffuse = true;
     static constexpr bool reflects_specular = true;
 
+    /// h = normalize(VP + V); split from the power (SplitsHalfVector) so that directional
+    /// lights under the infinite viewer compute it once per draw, as GL implementations do.
+    template <class V, class Math>
+    V half_vector(const V& light_vector, const V& view_vector, const Math& math) const noexcept {
+        return safe_normalize(light_vector + view_vector, math);
+    }
+    template <class V, class Math>
+    scalar_of<V> specular_from_half(const V& normal, const V& half, scalar_of<V> shininess,
+                                    const Math& math) const noexcept {
+        using S = scalar_of<V>;
+        const S power = S(math.pow(positive_part(dot3(normal, half)), shininess));
+        return min(power, S(std::numeric_limits<element_t<S>>::max()));
+    }
     template <class V, class Math>
     scalar_of<V> specular_term(const V& normal, const V& light_vector, const V& view_vector, scalar_of<V> shininess,
                                const Math& math) const noexcept {
-        using S = scalar_of<V>;
-        const V half_vector = safe_normalize(light_vector + view_vector, math);
-        const S power = S(math.pow(positive_part(dot3(normal, half_vector)), shininess));
-        return min(power, S(std::numeric_limits<element_t<S>>::max()));
+        return specular_from_half(normal, half_vector(light_vector, view_vector, math), shininess, math);
     }
 };
-static_assert(ReflectionModel<gl_blinn_phong>);
+static_assert(ReflectionModel<gl_blinn_phong> && SplitsHalfVector<gl_blinn_phong, float>);
 
 inline rgba_f gl_colour(const glm::vec4& v) noexcept { return rgba_f{{v.x, v.y, v.z, v.w}}; }
 
