@@ -1,8 +1,9 @@
 // illum's frames of the peer sphere scenes (bench/peer.hpp), named like peer_bench's so the
 // report pairs them: illum/<resolution>/<mesh>/<lights>/<configuration>. A frame = clear colour
 // and depth + renderer::draw (one thread). Every configuration of peer::illum_configs runs on
-// the 1920x1080 one-light and eight-light scenes; the exact-math float configurations and the
-// GL facade also on the point-light scene and at 1024x1024.
+// the 1920x1080 one-light and eight-light scenes; the exact-math float configurations (one
+// thread, and on two threads: flat, Gouraud, Phong with SIMD fragments) and the GL facade also
+// on the point-light scene and at 1024x1024.
 #include "peer.hpp"
 
 #include <benchmark/benchmark.h>
@@ -78,9 +79,14 @@ int main(int argc, char** argv) {
                     ->Unit(benchmark::kMillisecond)
                     ->UseRealTime();
             });
-        using main_configs = std::tuple<peer::illum_config<peer::flat_last, float, illum::exact_math>,
-                                        peer::illum_config<illum::gouraud_shading, float, illum::exact_math>,
-                                        peer::illum_config<illum::phong_shading, float, illum::exact_math>>;
+        using scalar = illum::scalar_fragments;
+        using main_configs =
+            std::tuple<peer::illum_config<peer::flat_last, float, illum::exact_math>,
+                       peer::illum_config<illum::gouraud_shading, float, illum::exact_math>,
+                       peer::illum_config<illum::phong_shading, float, illum::exact_math>,
+                       peer::illum_config<peer::flat_last, float, illum::exact_math, scalar, 2>,
+                       peer::illum_config<illum::gouraud_shading, float, illum::exact_math, scalar, 2>,
+                       peer::illum_config<illum::phong_shading, float, illum::exact_math, illum::simd_fragments<>, 2>>;
         for (resolution r : {full_hd, square})
             for (auto l : {peer::light_setup::dir1, peer::light_setup::point1, peer::light_setup::mix8}) {
                 if (r.width == full_hd.width && l != peer::light_setup::point1) {
