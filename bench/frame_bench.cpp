@@ -1,5 +1,6 @@
 // Whole-frame benchmark of renderer<>: flat / Gouraud / Phong shading x {1, 8} lights x
 // {20k, 200k}-triangle spheres at 1920 x 1080. Counters: covered pixels per second and ms/frame.
+#include <illum/mesh_generators.hpp>
 #include <illum/renderer.hpp>
 
 #include <benchmark/benchmark.h>
@@ -8,7 +9,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <numbers>
 #include <tuple>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -17,30 +17,9 @@ namespace {
 using namespace illum;
 using C = rgb_f;
 
-/// Unit UV sphere with stacks x slices quads (2 * stacks * slices triangles), normals = positions.
-mesh sphere(int stacks, int slices) {
-    mesh m;
-    const double pi = std::numbers::pi;
-    for (int i = 0; i <= stacks; ++i)
-        for (int j = 0; j <= slices; ++j) {
-            const double theta = pi * i / stacks, phi = 2 * pi * j / slices;
-            const glm::vec3 p(float(std::sin(theta) * std::cos(phi)), float(std::cos(theta)),
-                              float(-std::sin(theta) * std::sin(phi)));
-            m.positions.push_back(p);
-            m.normals.push_back(p);
-        }
-    const auto at = [&](int i, int j) { return std::uint32_t(i * (slices + 1) + j); };
-    for (int i = 0; i < stacks; ++i)
-        for (int j = 0; j < slices; ++j) {
-            m.indices.insert(m.indices.end(), {at(i, j), at(i + 1, j), at(i + 1, j + 1)});
-            m.indices.insert(m.indices.end(), {at(i, j), at(i + 1, j + 1), at(i, j + 1)});
-        }
-    return m;
-}
-
 const mesh& sphere_with(int triangles) {
-    static const mesh small = sphere(100, 100); // 20 000 triangles
-    static const mesh large = sphere(250, 400); // 200 000 triangles
+    static const mesh small = uv_sphere(1.f, 100, 100); // 19 800 triangles
+    static const mesh large = uv_sphere(1.f, 250, 400); // 199 200 triangles
     return triangles <= 20000 ? small : large;
 }
 

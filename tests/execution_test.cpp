@@ -1,5 +1,6 @@
 // Tests of execution.hpp: tiled execution renders bit-identical images to sequential execution for every interpolator, depth mode, cull mode, mesh, thread count and tile size; validation; work splitting.
 #include <illum/execution.hpp>
+#include <illum/mesh_generators.hpp>
 #include <illum/renderer.hpp>
 
 #include <catch2/catch.hpp>
@@ -7,7 +8,6 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
-#include <numbers>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -27,26 +27,6 @@ using lights_t = std::tuple<ambient_light<C>, directional_light<C>, point_light<
 lights_t scene_lights() {
     return {ambient_light<C>{C::gray_level(0.1f)}, directional_light<C>{{1, 1, 2}, C{{0.6f, 0.5f, 0.4f}}},
             point_light<C>{{1, 2, 0}, C{{0.3f, 0.4f, 0.5f}}, attenuation{1, 0.1f, 0.02f}}};
-}
-
-/// UV sphere of radius 1 about the origin, counter-clockwise seen from outside, normals = positions.
-mesh uv_sphere(int stacks, int slices) {
-    mesh m;
-    for (int i = 0; i <= stacks; ++i)
-        for (int j = 0; j <= slices; ++j) {
-            const double theta = std::numbers::pi * i / stacks, phi = 2 * std::numbers::pi * j / slices;
-            const glm::vec3 p(float(std::sin(theta) * std::cos(phi)), float(std::cos(theta)),
-                              float(-std::sin(theta) * std::sin(phi)));
-            m.positions.push_back(p);
-            m.normals.push_back(p);
-        }
-    const auto at = [&](int i, int j) { return std::uint32_t(i * (slices + 1) + j); };
-    for (int i = 0; i < stacks; ++i)
-        for (int j = 0; j < slices; ++j) {
-            m.indices.insert(m.indices.end(), {at(i, j), at(i + 1, j), at(i + 1, j + 1)});
-            m.indices.insert(m.indices.end(), {at(i, j), at(i + 1, j + 1), at(i, j + 1)});
-        }
-    return m;
 }
 
 /// Random overlapping triangles of both windings, some large, some crossing the near plane
@@ -105,7 +85,7 @@ int changed_pixels(const frame& f) {
 template <class Interp, class ScreenInterp = perspective_correct>
 void check_all_configurations() {
     const int width = 123, height = 77; // not multiples of any tile size used
-    const std::vector<mesh> meshes = {uv_sphere(12, 20), triangle_soup(7, 60), triangle_soup(11, 300)};
+    const std::vector<mesh> meshes = {uv_sphere(1.f, 12, 20), triangle_soup(7, 60), triangle_soup(11, 300)};
     for (std::size_t mi = 0; mi < meshes.size(); ++mi)
         for (bool with_depth : {false, true})
             for (cull_mode cull : {cull_mode::none, cull_mode::back, cull_mode::front, cull_mode::front_and_back}) {
@@ -145,7 +125,7 @@ TEST_CASE("tiled execution is bit-identical to sequential: Phong with screen-lin
 }
 
 TEST_CASE("tiled execution draws a 20k-triangle sphere at 1920x1080 bit-identically", "[execution]") {
-    const mesh m = uv_sphere(100, 100);
+    const mesh m = uv_sphere(1.f, 100, 100);
     const frame reference = render<phong_shading, sequential_execution>(m, true, cull_mode::back, {}, 1920, 1080);
     REQUIRE(changed_pixels(reference) > 100000);
     for (unsigned threads : {2u, 3u}) {
@@ -207,7 +187,7 @@ TEST_CASE("draw_triangles with an execution policy matches draw_triangles", "[ex
 }
 
 TEST_CASE("execution policies are checked at the door", "[execution][validation]") {
-    const mesh m = uv_sphere(4, 6);
+    const mesh m = uv_sphere(1.f, 4, 6);
     image<C> colour(16, 16);
     const auto draw = [&](tiled_execution exec) {
         renderer<C, gouraud_shading, blinn_phong, lights_t, clamp_overflow, infinite_viewer, exact_math,

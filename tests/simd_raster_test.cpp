@@ -1,6 +1,7 @@
 // Tests of simd_raster.hpp: simd_fragments renders the same images as scalar_fragments (bit-identical; built without FMA contraction) for every interpolator, light kind, viewer, math policy, depth and cull mode, sequentially and tiled.
 #include <illum/execution.hpp>
 #include <illum/fast_math.hpp>
+#include <illum/mesh_generators.hpp>
 #include <illum/renderer.hpp>
 #include <illum/simd_raster.hpp>
 
@@ -8,7 +9,6 @@
 
 #include <cmath>
 #include <cstring>
-#include <numbers>
 #include <random>
 #include <tuple>
 #include <type_traits>
@@ -39,25 +39,6 @@ range_lights lights_in_ranges() {
             {directional_light<C>{{1, 1, 1}, C::gray_level(0.35f)}, directional_light<C>{{-1, 0.5f, 0.6f}, C{{0.3f, 0.1f, 0.1f}}}},
             {point_light<C>{{2, 2, 0}, C{{0.5f, 0.5f, 0.4f}}, attenuation{1, 0, 0.05f}},
              point_light<C>{{-3, -1, -1}, C{{0.3f, 0.4f, 0.5f}}, attenuation{1, 0, 0.05f}}}};
-}
-
-mesh uv_sphere(int stacks, int slices) {
-    mesh m;
-    for (int i = 0; i <= stacks; ++i)
-        for (int j = 0; j <= slices; ++j) {
-            const double theta = std::numbers::pi * i / stacks, phi = 2 * std::numbers::pi * j / slices;
-            const glm::vec3 p(float(std::sin(theta) * std::cos(phi)), float(std::cos(theta)),
-                              float(-std::sin(theta) * std::sin(phi)));
-            m.positions.push_back(p);
-            m.normals.push_back(p);
-        }
-    const auto at = [&](int i, int j) { return std::uint32_t(i * (slices + 1) + j); };
-    for (int i = 0; i < stacks; ++i)
-        for (int j = 0; j < slices; ++j) {
-            m.indices.insert(m.indices.end(), {at(i, j), at(i + 1, j), at(i + 1, j + 1)});
-            m.indices.insert(m.indices.end(), {at(i, j), at(i + 1, j + 1), at(i, j + 1)});
-        }
-    return m;
 }
 
 /// Overlapping random triangles of both windings, some crossing the near plane (clipping
@@ -115,7 +96,7 @@ int changed_pixels(const frame& f) {
 template <class Interp, class Lights, class ViewerT = infinite_viewer, class Math = exact_math,
           class ScreenInterp = perspective_correct>
 void compare_paths(const Lights& lights, Math math = {}, ViewerT viewer = {}) {
-    const std::vector<mesh> meshes = {uv_sphere(10, 16), triangle_soup(5, 80)};
+    const std::vector<mesh> meshes = {uv_sphere(1.f, 10, 16), triangle_soup(5, 80)};
     for (std::size_t mi = 0; mi < meshes.size(); ++mi)
         for (bool with_depth : {false, true})
             for (cull_mode cull : {cull_mode::none, cull_mode::back}) {
