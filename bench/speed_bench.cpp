@@ -4,8 +4,9 @@
 // (gl_flat = flat_shading<> with the last vertex, gl_smooth = Gouraud, glsl_blinn_phong = Phong;
 // Blinn-Phong, infinite viewer, back faces culled, depth LESS, HDR kept, float), each with
 // exact_math (std::pow) and fast_pow_math (polynomial exp2/log2 pow, |error| <= 1e-6, as
-// llvmpipe's own pow is an approximation). simd_fragments only changes Phong (flat and Gouraud
-// fragments do no shading), so flat and Gouraud are registered once, as "scalar".
+// llvmpipe's own pow is an approximation). For flat and Gouraud, simd_fragments batches the
+// per-vertex lighting (their fragments do no shading): registered as scalar_exact (the
+// reference), simd_exact and simd_fast_pow.
 // A timed frame = clear colour and depth (rows split over the same threads, as llvmpipe clears
 // in its threads) + renderer::draw; the first frame is not timed. glibc's heap trimming is off
 // (mallopt, as peer_bench does for llvmpipe).
@@ -110,9 +111,11 @@ int main(int argc, char** argv) {
         register_one<illum::phong_shading, simd, fast_pow_math>("glsl_blinn_phong", t, mix8, "simd_fast_pow");
         for (auto l : {peer::light_setup::dir1, mix8}) {
             register_one<illum::gouraud_shading, scalar_fragments, exact_math>("gl_smooth", t, l, "scalar_exact");
-            register_one<illum::gouraud_shading, scalar_fragments, fast_pow_math>("gl_smooth", t, l, "scalar_fast_pow");
+            register_one<illum::gouraud_shading, simd, exact_math>("gl_smooth", t, l, "simd_exact");
+            register_one<illum::gouraud_shading, simd, fast_pow_math>("gl_smooth", t, l, "simd_fast_pow");
             register_one<illum::flat_shading<>, scalar_fragments, exact_math>("gl_flat", t, l, "scalar_exact");
-            register_one<illum::flat_shading<>, scalar_fragments, fast_pow_math>("gl_flat", t, l, "scalar_fast_pow");
+            register_one<illum::flat_shading<>, simd, exact_math>("gl_flat", t, l, "simd_exact");
+            register_one<illum::flat_shading<>, simd, fast_pow_math>("gl_flat", t, l, "simd_fast_pow");
         }
     }
     for (unsigned threads : {1u, 2u})

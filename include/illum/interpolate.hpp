@@ -94,6 +94,16 @@ inline constexpr bool uses_vertex_normals_v = [] {
     else return true;
 }();
 
+/// Whether interpolator I declares `lights_vertices = true`: its varying is the shader's colour
+/// and vertex(shader, v) is exactly shader(v.position, v.normal) (Gouraud, flat at a provoking
+/// vertex). The renderer may then light a SIMD batch of vertices per shader call (with
+/// simd_fragments), bit-identical to one call per vertex.
+template <class I>
+inline constexpr bool lights_vertices_v = [] {
+    if constexpr (requires { I::lights_vertices; }) return bool(I::lights_vertices);
+    else return false;
+}();
+
 namespace detail {
 template <class T>
 constexpr glm::vec<3, T> to_vec(const glm::vec3& v) noexcept {
@@ -108,22 +118,30 @@ enum class flat_normal {
     face_normal   ///< the geometric face normal, at the centroid (P0 + P1 + P2) / 3
 };
 
-/// Flat (constant) shading, seed item 7: ONE evaluation of the equation per triangle, its
-/// colour used for every pixel. With `last_vertex` / `first_vertex` the evaluation uses
-/// vertex 2 / vertex 0 of the submitted triangle; with `face_normal` the geometric normal
-/// N_f = normalize((P1 - P0) x (P2 - P0)) at the centroid.
+/// Flat (constant) shading, seed item 7: ONE colour per triangle, used for every pixel. With
+/// `last_vertex` / `first_vertex` it is the colour of vertex 2 / vertex 0 of the submitted
+/// triangle: as in OpenGL, the equation is evaluated at every vertex (vertex() lights it, so
+/// a vertex shared by several triangles is lit once, and the vertex stage can be batched, see
+/// lights_vertices_v) and the provoking vertex's colour is chosen. With `face_normal` it is
+/// evaluated once per triangle with the geometric normal N_f = normalize((P1 - P0) x (P2 - P0))
+/// at the centroid (P0 + P1 + P2) / 3.
 template <flat_normal Which = flat_normal::last_vertex>
 struct flat_shading {
     static constexpr int provoking_slot = Which == flat_normal::first_vertex ? 0 : 2;
     static constexpr bool uses_vertex_normals = Which != flat_normal::face_normal;
+    static constexpr bool lights_vertices = Which != flat_normal::face_normal;
 
     template <class Shader>
-    using varying = surface_point<typename Shader::value_type>;
+    using varying = std::conditional_t<Which == flat_normal::face_normal, surface_point<typename Shader::value_type>,
+                                       typename Shader::colour_type>;
 
     template <class Shader>
-    varying<Shader> vertex(const Shader&, const eye_vertex& v) const noexcept {
+    varying<Shader> vertex(const Shader& shader, const eye_vertex& v) const noexcept {
         using T = typename Shader::value_type;
-        return {detail::to_vec<T>(v.position), detail::to_vec<T>(v.normal)};
+        if constexpr (Which == flat_normal::face_normal)
+            return {detail::to_vec<T>(v.position), detail::to_vec<T>(v.normal)};
+        else
+            return shader(detail::to_vec<T>(v.position), detail::to_vec<T>(v.normal));
     }
     template <class Shader>
     typename Shader::colour_type triangle(const Shader& shader, const primitive<varying<Shader>>& prim,
@@ -134,8 +152,7 @@ struct flat_shading {
                 (prim.vertices[0]->position + prim.vertices[1]->position + prim.vertices[2]->position) / T(3);
             return shader(centroid, detail::to_vec<T>(geometric_normal));
         } else {
-            const varying<Shader>& v = *prim.vertices[provoking_slot];
-            return shader(v.position, v.normal);
+            return *prim.vertices[provoking_slot];
         }
     }
     template <class Shader>
@@ -151,6 +168,8 @@ struct flat_shading {
 /// (screen_linear), or perspective-correct as OpenGL. A highlight inside a triangle that
 /// reaches no vertex is missed.
 struct gouraud_shading {
+    static constexpr bool lights_vertices = true;
+
     template <class Shader>
     using varying = typename Shader::colour_type;
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <span>
 #include <tuple>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -41,6 +42,14 @@ namespace detail {
 /// be valid, so a bad policy fails on its own concept rather than inside make_shader.
 template <class I, class C, class Lights, class Model, class ViewerT, class Math>
 concept interpolator_for_policies = Interpolator<I, shader_for_t<C, Lights, Model, ViewerT, Math>>;
+
+/// Whether fragment policy F lights interpolator I's vertices in batches (F::vertex_lighting,
+/// e.g. simd_fragments) for shader S: I lights its vertices (lights_vertices_v) and the batch
+/// type accepts S's scalar.
+template <class F, class I, class S>
+concept batches_vertex_lighting = lights_vertices_v<I> && requires { typename F::vertex_lighting; } &&
+                                  std::is_same_v<interpolator_varying_t<I, S>, typename S::colour_type> &&
+                                  F::vertex_lighting::template accepts<S>;
 
 inline bool finite_matrix(const glm::mat4& m) noexcept {
     for (int c = 0; c < 4; ++c)
@@ -124,18 +133,41 @@ public:
         const std::size_t n = m.positions.size();
         std::vector<glm::vec3> eye_positions(n);
         std::vector<clip_vertex<varying_type>> vertices(n);
-        const auto vertex_stage = [&](std::size_t i) {
+        // eye and clip positions of vertex i; returns its unit eye-space normal (0 without normals)
+        const auto transform = [&](std::size_t i) {
             const glm::vec4 eye = model_view * glm::vec4(m.positions[i], 1.0f);
             eye_positions[i] = glm::vec3(eye);
+            vertices[i].position = projection * eye;
             glm::vec3 normal{0, 0, 0};
             if (!m.normals.empty()) normal = safe_normalize(normal_matrix * m.normals[i], exact_math{});
-            vertices[i].position = projection * eye;
-            vertices[i].varying = interpolator_.vertex(shader, eye_vertex{eye_positions[i], normal});
+            return normal;
         };
-        if constexpr (Exec::tiled)
-            detail::parallel_for(execution_.thread_count(), n, vertex_stage);
-        else
-            for (std::size_t i = 0; i < n; ++i) vertex_stage(i);
+        if constexpr (detail::batches_vertex_lighting<Fragments, Interp, shader_type>) {
+            // lit vertices, a batch of L per shader call
+            using lighting = typename Fragments::vertex_lighting;
+            constexpr std::size_t L = lighting::lanes;
+            const auto batch_stage = [&](std::size_t k) {
+                const std::size_t first = k * L, count = n - first < L ? n - first : L;
+                glm::vec3 normals[L];
+                for (std::size_t i = 0; i < count; ++i) normals[i] = transform(first + i);
+                lighting::light(shader, &eye_positions[first], normals, count,
+                                [&](std::size_t i, const C& colour) { vertices[first + i].varying = colour; });
+            };
+            const std::size_t batches = (n + L - 1) / L;
+            if constexpr (Exec::tiled)
+                detail::parallel_for(execution_.thread_count(), batches, batch_stage);
+            else
+                for (std::size_t k = 0; k < batches; ++k) batch_stage(k);
+        } else {
+            const auto vertex_stage = [&](std::size_t i) {
+                const glm::vec3 normal = transform(i);
+                vertices[i].varying = interpolator_.vertex(shader, eye_vertex{eye_positions[i], normal});
+            };
+            if constexpr (Exec::tiled)
+                detail::parallel_for(execution_.thread_count(), n, vertex_stage);
+            else
+                for (std::size_t i = 0; i < n; ++i) vertex_stage(i);
+        }
 
         const detail::raster_context ctx =
             detail::make_context(options_, target.colour.width(), target.colour.height());

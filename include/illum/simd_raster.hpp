@@ -2,12 +2,45 @@
 #pragma once
 
 #include <cstddef>
+#include <type_traits>
+
+#include <glm/vec3.hpp>
 
 #include "detail/raster_simd.hpp"
 #include "execution.hpp"
 #include "simd.hpp"
 
 namespace illum {
+
+namespace detail {
+/// The vertex stage of simd_fragments<B>: interpolators that light their vertices
+/// (lights_vertices_v: Gouraud, flat at a provoking vertex) get B::size() vertices lit per
+/// shader call. Lanes run the scalar call's IEEE operations, as the fragment batches do.
+template <class B>
+struct batched_vertex_lighting {
+    static constexpr std::size_t lanes = B::size();
+    /// Shaders evaluated in B's element type (float for batch_f).
+    template <class Shader>
+    static constexpr bool accepts = std::is_same_v<typename Shader::value_type, element_t<B>>;
+
+    /// For i in [0, count), 1 <= count <= lanes: store(i, shader(positions[i], normals[i])),
+    /// from one batch evaluation (lanes past `count` repeat the last vertex, their colours are
+    /// dropped).
+    template <class Shader, class Store>
+    static void light(const Shader& shader, const glm::vec3* positions, const glm::vec3* normals, std::size_t count,
+                      const Store& store) noexcept {
+        using E = element_t<B>;
+        const std::size_t last = count - 1;
+        const auto lanes_of = [&](const glm::vec3* v, int component) {
+            return B([&](auto i) { return E(v[std::size_t(i) < last ? std::size_t(i) : last][component]); });
+        };
+        const batch_vec3<B> p{lanes_of(positions, 0), lanes_of(positions, 1), lanes_of(positions, 2)};
+        const batch_vec3<B> n{lanes_of(normals, 0), lanes_of(normals, 1), lanes_of(normals, 2)};
+        const auto colour = shader(p, n);
+        for (std::size_t i = 0; i < count; ++i) store(i, lane(colour, i));
+    }
+};
+} // namespace detail
 
 /// Fragment policy: Phong shading (phong_shading with a float shader) evaluates fragments B::size()
 /// at a time. Coverage, the depth test (before shading: fragments that fail it are never
@@ -18,7 +51,9 @@ namespace illum {
 /// so without FMA contraction (-ffp-contract=off, or an ISA without FMA) images are
 /// bit-identical to scalar_fragments; with contraction each shaded value may differ by a few
 /// ulp (tests/simd_raster_test.cpp). Flat and Gouraud fragments, which do no per-pixel
-/// shading, and other interpolators use the scalar program. B: any
+/// shading, and other interpolators use the scalar program; but interpolators that light
+/// their vertices (Gouraud, flat at a provoking vertex) get their vertex stage lit B::size()
+/// vertices per shader call (`vertex_lighting`, same bit-identity rule). B: any
 /// std::experimental::simd<float, Abi>; the default native_simd<float> has 4 lanes with
 /// SSE2, 8 with AVX2, 16 with AVX-512 (-march=native).
 template <class B = batch_f>
@@ -26,6 +61,7 @@ struct simd_fragments {
     static constexpr std::size_t lanes = B::size();
     template <class I, class Shader>
     using program = typename detail::batched_program_for<I, Shader, B>::type;
+    using vertex_lighting = detail::batched_vertex_lighting<B>;
 };
 
 static_assert(FragmentPolicy<simd_fragments<>>);

@@ -1,0 +1,166 @@
+// Tests of simd_raster.hpp's vertex lighting: with simd_fragments, Gouraud and flat (provoking vertex) light a SIMD batch of vertices per shader call, bit-identical to one call per vertex (built without FMA contraction).
+#include <illum/execution.hpp>
+#include <illum/fast_math.hpp>
+#include <illum/mesh_generators.hpp>
+#include <illum/renderer.hpp>
+#include <illum/simd_raster.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <cstring>
+#include <random>
+#include <tuple>
+#include <vector>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+using namespace illum;
+namespace stdx = std::experimental;
+
+namespace {
+
+using C = rgb_f;
+using all_lights = std::tuple<ambient_light<C>, directional_light<C>, point_light<C>, spot_light<C>>;
+
+all_lights every_light_kind() {
+    return {ambient_light<C>{C::gray_level(0.1f)}, directional_light<C>{{1, 1, 2}, C{{0.5f, 0.4f, 0.3f}}},
+            point_light<C>{{1, 2, 0}, C{{0.4f, 0.5f, 0.6f}}, attenuation{1, 0.1f, 0.02f}},
+            spot_light<C>{{0, 0, 1}, {0, 0, -1}, 25.0f, 8.0f, C::gray_level(0.05f), C{{0.9f, 0.8f, 0.2f}},
+                          C{{0.9f, 0.8f, 0.2f}}, attenuation{1, 0, 0.05f}}};
+}
+
+const material<C> test_material() { return {C::gray_level(0.2f), C{{0.7f, 0.5f, 0.3f}}, C::gray_level(0.6f), 24.0f}; }
+
+/// `count` triangles with unshared vertices (3 count vertices), facing the camera, with
+/// varied normals (one zero normal) so that every vertex gets a different colour.
+mesh soup(int count, unsigned seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> xy(-1.6f, 1.6f), z(-0.5f, 0.5f), unit(-1, 1);
+    mesh m;
+    for (int t = 0; t < count; ++t) {
+        const glm::vec3 corner{xy(rng), xy(rng), z(rng)};
+        for (int k = 0; k < 3; ++k) {
+            // counter-clockwise: corner, corner + 0.7 x, corner + 0.7 y (depth varied)
+            const glm::vec3 offset{k == 1 ? 0.7f : 0.0f, k == 2 ? 0.7f : 0.0f, 0.2f * z(rng)};
+            m.positions.push_back(corner + offset);
+            const glm::vec3 n{unit(rng), unit(rng), unit(rng) + 1.5f};
+            m.normals.push_back(t == 0 && k == 2 ? glm::vec3(0) : glm::normalize(n));
+            m.indices.push_back(std::uint32_t(m.positions.size() - 1));
+        }
+    }
+    return m;
+}
+
+template <class Interp, class Fragments, class Math = exact_math, class Exec = sequential_execution>
+image<C> render(const mesh& m, Exec exec = {}, Math math = {}) {
+    const int width = 64, height = 48;
+    renderer<C, Interp, blinn_phong, all_lights, keep_hdr, infinite_viewer, Math, perspective_correct, depth_less, Exec,
+             Fragments>
+        r(every_light_kind(), {}, {}, math, {}, {}, exec);
+    r.options().view = {0, 0, width, height};
+    image<C> colour(width, height, C{{0.25f, 0.5f, 0.75f}});
+    image<float> depth(width, height, 1.0f);
+    const glm::mat4 model_view = glm::translate(glm::mat4(1), glm::vec3(0.0f, 0.0f, -3.0f));
+    const glm::mat4 projection = glm::perspective(glm::radians(60.0f), float(width) / float(height), 0.5f, 10.0f);
+    r.draw({colour.view(), depth.view()}, m, test_material(), model_view, projection);
+    return colour;
+}
+
+bool same_bits(const image<C>& a, const image<C>& b) {
+    return std::memcmp(a.data(), b.data(), sizeof(C) * std::size_t(a.width()) * std::size_t(a.height())) == 0;
+}
+
+int changed_pixels(const image<C>& f) {
+    int n = 0;
+    f.view().for_each([&](const C& c) { n += !(c == C{{0.25f, 0.5f, 0.75f}}); });
+    return n;
+}
+
+/// Vertex counts around the lane counts (3, 12, 15, 18, 33, 48, 51): tails of every length.
+template <class Interp, class Math = exact_math>
+void compare_vertex_counts(Math math = {}) {
+    for (int triangles : {1, 4, 5, 6, 11, 16, 17}) {
+        INFO(triangles << " triangles");
+        const mesh m = soup(triangles, 7u + unsigned(triangles));
+        const image<C> reference = render<Interp, scalar_fragments>(m, {}, math);
+        REQUIRE(changed_pixels(reference) > 20 * triangles);
+        CHECK(same_bits(reference, render<Interp, simd_fragments<>>(m, {}, math)));
+        CHECK(same_bits(reference, render<Interp, simd_fragments<stdx::fixed_size_simd<float, 8>>>(m, {}, math)));
+        CHECK(same_bits(reference, render<Interp, simd_fragments<stdx::fixed_size_simd<float, 5>>>(m, {}, math)));
+        for (unsigned threads : {2u, 3u})
+            CHECK(same_bits(reference, render<Interp, simd_fragments<>>(m, tiled_execution{threads, 16}, math)));
+    }
+}
+
+} // namespace
+
+TEST_CASE("simd_fragments lights the vertices of Gouraud and provoking-vertex flat shading in batches",
+          "[simd_vertex]") {
+    using S = shader_for_t<C, all_lights, blinn_phong, infinite_viewer, exact_math>;
+    using simd = simd_fragments<>;
+    STATIC_REQUIRE(lights_vertices_v<gouraud_shading> && lights_vertices_v<flat_shading<>> &&
+                   lights_vertices_v<flat_shading<flat_normal::first_vertex>>);
+    STATIC_REQUIRE(!lights_vertices_v<phong_shading> && !lights_vertices_v<flat_shading<flat_normal::face_normal>>);
+    STATIC_REQUIRE(detail::batches_vertex_lighting<simd, gouraud_shading, S>);
+    STATIC_REQUIRE(detail::batches_vertex_lighting<simd, flat_shading<>, S>);
+    STATIC_REQUIRE(detail::batches_vertex_lighting<simd, flat_shading<flat_normal::first_vertex>, S>);
+    STATIC_REQUIRE(!detail::batches_vertex_lighting<simd, phong_shading, S>);
+    STATIC_REQUIRE(!detail::batches_vertex_lighting<simd, flat_shading<flat_normal::face_normal>, S>);
+    STATIC_REQUIRE(!detail::batches_vertex_lighting<scalar_fragments, gouraud_shading, S>);
+    // a double shader is not lit by float batches
+    using SD = shader_for_t<rgb_d, std::tuple<ambient_light<rgb_d>>, blinn_phong, infinite_viewer, exact_math>;
+    STATIC_REQUIRE(!detail::batches_vertex_lighting<simd, gouraud_shading, SD>);
+    STATIC_REQUIRE(std::is_same_v<interpolator_varying_t<flat_shading<>, S>, C>);
+}
+
+TEST_CASE("batched vertex lighting stores shader(P, N) of each vertex, bit for bit, for every batch fill",
+          "[simd_vertex]") {
+    const auto shader = make_shader(test_material(), every_light_kind());
+    using lighting = simd_fragments<stdx::fixed_size_simd<float, 8>>::vertex_lighting;
+    STATIC_REQUIRE(lighting::lanes == 8);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> u(-1, 1);
+    glm::vec3 p[8], n[8];
+    for (int i = 0; i < 8; ++i) {
+        p[i] = {u(rng), u(rng), u(rng) - 2.0f};
+        n[i] = glm::normalize(glm::vec3(u(rng), u(rng), u(rng) + 1.2f));
+    }
+    n[3] = glm::vec3(0); // zero normal: ambient and emission only
+    for (std::size_t count = 1; count <= 8; ++count) {
+        INFO("count " << count);
+        std::vector<std::size_t> order;
+        C out[8]{};
+        lighting::light(shader, p, n, count, [&](std::size_t i, const C& c) {
+            order.push_back(i);
+            out[i] = c;
+        });
+        REQUIRE(order.size() == count);
+        for (std::size_t i = 0; i < count; ++i) {
+            CHECK(order[i] == i);
+            const C expected = shader(p[i], n[i]);
+            CHECK(std::memcmp(&out[i], &expected, sizeof(C)) == 0);
+        }
+    }
+    // the vertices differ, so a lane mix-up would show
+    CHECK(!(shader(p[0], n[0]) == shader(p[1], n[1])));
+}
+
+TEST_CASE("SIMD vertex lighting renders what scalar vertex lighting renders: Gouraud", "[simd_vertex]") {
+    compare_vertex_counts<gouraud_shading>();
+    compare_vertex_counts<gouraud_shading>(fast_pow_math{});
+}
+
+TEST_CASE("SIMD vertex lighting renders what scalar vertex lighting renders: flat", "[simd_vertex]") {
+    compare_vertex_counts<flat_shading<>>();
+    compare_vertex_counts<flat_shading<flat_normal::first_vertex>>(fast_pow_math{});
+}
+
+TEST_CASE("SIMD vertex lighting on a shared-vertex sphere: Gouraud and flat, sequential and tiled", "[simd_vertex]") {
+    const mesh sphere = uv_sphere(1.2f, 9, 14);
+    for (const image<C>& reference :
+         {render<gouraud_shading, scalar_fragments>(sphere), render<flat_shading<>, scalar_fragments>(sphere)})
+        REQUIRE(changed_pixels(reference) > 600);
+    CHECK(same_bits(render<gouraud_shading, scalar_fragments>(sphere), render<gouraud_shading, simd_fragments<>>(sphere)));
+    CHECK(same_bits(render<flat_shading<>, scalar_fragments>(sphere),
+                    render<flat_shading<>, simd_fragments<>>(sphere, tiled_execution{2, 8})));
+}
