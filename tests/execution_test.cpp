@@ -249,3 +249,16 @@ TEST_CASE("the tile grid is coarsened so it never exceeds 2^16 tiles", "[executi
     const detail::tile_grid small = detail::make_tile_grid(ctx = {}, 64);
     CHECK(small.count() == 0);
 }
+
+TEST_CASE("tile_of divides pixel offsets by the tile size, with a shift for powers of two", "[execution]") {
+    detail::raster_context ctx{};
+    ctx.column_end = 1000;
+    ctx.row_end = 60; // 60,000 tiles of 1 pixel: no coarsening
+    for (int size : {1, 2, 13, 64, 100, 128, 1000}) {
+        const detail::tile_grid g = detail::make_tile_grid(ctx, size);
+        INFO("tile " << size);
+        REQUIRE(g.size == size);
+        CHECK(g.shift == (size == 1 ? 0 : size == 2 ? 1 : size == 64 ? 6 : size == 128 ? 7 : -1));
+        for (int d = 0; d < 1000; ++d) REQUIRE(g.tile_of(d) == d / size);
+    }
+}

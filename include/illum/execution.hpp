@@ -180,7 +180,11 @@ bool triangle_pixel_box(const raster_context& ctx, const clip_vertex<V>& a, cons
 /// corner (the last column / row of tiles may be narrower).
 struct tile_grid {
     int size, columns, rows, x0, y0, x1, y1;
+    int shift; // log2(size) when size is a power of two, else -1
     std::size_t count() const noexcept { return std::size_t(columns) * std::size_t(rows); }
+    /// The tile column (row) holding pixel offset `d` >= 0 from x0 (y0): d / size, a shift for
+    /// power-of-two tiles (the default 64) instead of an integer division per triangle corner.
+    int tile_of(int d) const noexcept { return shift >= 0 ? d >> shift : d / size; }
 };
 
 inline tile_grid make_tile_grid(const raster_context& ctx, int tile) noexcept {
@@ -191,8 +195,11 @@ inline tile_grid make_tile_grid(const raster_context& ctx, int tile) noexcept {
     };
     while (tiles(size) > (long long)max_tiles) size *= 2; // coarsen huge grids
     const int s = int(size);
+    int shift = -1;
+    if ((s & (s - 1)) == 0)
+        for (shift = 0; (1 << shift) < s;) ++shift;
     return {s, int((w + s - 1) / s), int((h + s - 1) / s), ctx.column_begin, ctx.row_begin, ctx.column_end,
-            ctx.row_end};
+            ctx.row_end, shift};
 }
 
 /// Calls program.finish(overflow) when the program has one (queued fragments), else nothing.
@@ -228,8 +235,8 @@ void draw_tiled(unsigned threads, int tile, const Program& program, const Prepar
             ranges[t] = {0, 0, 0, 0};
             return;
         }
-        ranges[t] = {(box[0] - grid.x0) / grid.size, (box[1] - 1 - grid.x0) / grid.size + 1,
-                     (box[2] - grid.y0) / grid.size, (box[3] - 1 - grid.y0) / grid.size + 1};
+        ranges[t] = {grid.tile_of(box[0] - grid.x0), grid.tile_of(box[1] - 1 - grid.x0) + 1,
+                     grid.tile_of(box[2] - grid.y0), grid.tile_of(box[3] - 1 - grid.y0) + 1};
     });
     // phase 2b: counting sort into per-tile lists, submission order kept
     const std::size_t tiles = grid.count();
