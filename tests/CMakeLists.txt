@@ -21,6 +21,32 @@ function(illum_add_test name)
   catch_discover_tests(${name} TEST_PREFIX "${name}:" DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# illum_add_simd_identity_test(<name> [sources...] [INCLUDES dirs...]): a test whose SIMD
+# images must equal the scalar ones bit for bit, so it is built without FMA contraction; at the
+# default ISA as <name> and, with GCC, also at -march=native (16 float lanes with AVX-512) as
+# <name minus _test>_native_test. clang 14 is used at the default ISA only (see simd.hpp).
+function(illum_add_simd_identity_test name)
+  cmake_parse_arguments(ARG "" "" "INCLUDES" ${ARGN})
+  set(sources ${ARG_UNPARSED_ARGUMENTS})
+  if(NOT sources)
+    set(sources ${name}.cpp)
+  endif()
+  illum_add_test(${name} ${sources})
+  set(targets ${name})
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    string(REGEX REPLACE "_test$" "" stem ${name})
+    illum_add_test(${stem}_native_test ${sources})
+    target_compile_options(${stem}_native_test PRIVATE -march=native -Wno-uninitialized)
+    list(APPEND targets ${stem}_native_test)
+  endif()
+  foreach(t ${targets})
+    target_compile_options(${t} PRIVATE -ffp-contract=off)
+    if(ARG_INCLUDES)
+      target_include_directories(${t} PRIVATE ${ARG_INCLUDES})
+    endif()
+  endforeach()
+endfunction()
+
 # ---- static concept checks (positive and negative static_asserts)
 add_library(illum_static_checks OBJECT static/concepts_test.cpp)
 target_link_libraries(illum_static_checks PRIVATE illum::illum)
