@@ -152,14 +152,12 @@ void parallel_for(unsigned workers, std::size_t n, const F& body) {
 /// The pixel rectangle [column_begin, column_end) x [row_begin, row_end) a triangle can write
 /// within ctx's scissor: false when raster_one certainly writes nothing (non-finite corner,
 /// all corners outside one view-volume plane, zero snapped area, no pixel centre in its box,
-/// culled): raster_one's own classify_triangle; triangles that need clipping get the whole
-/// scissor rectangle. The box is widened by one pixel on each side as a margin.
-template <class V>
-bool triangle_pixel_box(const raster_context& ctx, const clip_vertex<V>& a, const clip_vertex<V>& b,
-                        const clip_vertex<V>& c, int box[4]) noexcept {
-    const glm::vec4* const pos[3] = {&a.position, &b.position, &c.position};
+/// culled): raster_one's own classification (classify_prepared, from the corners'
+/// prepare_vertex results); triangles that need clipping get the whole scissor rectangle. The
+/// box is widened by one pixel on each side as a margin.
+inline bool triangle_pixel_box(const raster_context& ctx, const prepared_vertex* const corners[3], int box[4]) noexcept {
     direct_triangle direct;
-    const triangle_path path = classify_triangle(ctx, pos, direct);
+    const triangle_path path = classify_prepared(ctx, corners, direct);
     if (path == triangle_path::rejected) return false;
     if (path == triangle_path::clipped) {
         box[0] = ctx.column_begin;
@@ -208,7 +206,8 @@ void finish_program(const Program& program, const Overflow& overflow) noexcept {
     if constexpr (requires { program.finish(overflow); }) program.finish(overflow);
 }
 
-/// Draws indexed triangles with the tiled pipeline (phases 2 and 3 of tiled_execution).
+/// Draws indexed triangles with the tiled pipeline (phases 2 and 3 of tiled_execution;
+/// the classification's per-vertex part, prepare_vertex, is computed once per vertex).
 /// `prepare(program, t)` sets per-triangle state of a worker's copy of `program` before
 /// triangle t (0-based) is drawn, e.g. the renderer's face normal. Same result as calling
 /// raster_one for every triangle in order with the full scissor.
@@ -221,17 +220,24 @@ void draw_tiled(unsigned threads, int tile, const Program& program, const Prepar
     const tile_grid grid = make_tile_grid(ctx, tile);
     const std::size_t triangles = indices.size() / 3;
     if (triangles == 0) return;
-    // phase 2a: tile range of every triangle (columns, rows; empty when it draws nothing)
+    // phase 2a: every vertex's part of the classification, once (a vertex is shared by
+    // several triangles and their tiles), then the tile range of every triangle (columns,
+    // rows; empty when it draws nothing)
+    std::vector<prepared_vertex> prepared(vertices.size());
+    parallel_for(threads, vertices.size(),
+                 [&](std::size_t i) { prepared[i] = prepare_vertex(ctx, vertices[i].position); });
+    const auto corners_of = [&](std::size_t t, const prepared_vertex* (&corners)[3]) {
+        for (int k = 0; k < 3; ++k) corners[k] = &prepared[indices[3 * t + std::size_t(k)]];
+    };
     struct tile_range {
         std::int32_t c0, c1, r0, r1;
     };
     std::vector<tile_range> ranges(triangles);
     parallel_for(threads, triangles, [&](std::size_t t) {
         int box[4];
-        const auto& a = vertices[indices[3 * t]];
-        const auto& b = vertices[indices[3 * t + 1]];
-        const auto& c = vertices[indices[3 * t + 2]];
-        if (!triangle_pixel_box(ctx, a, b, c, box) || box[0] >= box[1] || box[2] >= box[3]) {
+        const prepared_vertex* corners[3];
+        corners_of(t, corners);
+        if (!triangle_pixel_box(ctx, corners, box) || box[0] >= box[1] || box[2] >= box[3]) {
             ranges[t] = {0, 0, 0, 0};
             return;
         }
@@ -272,9 +278,11 @@ void draw_tiled(unsigned threads, int tile, const Program& program, const Prepar
             for (std::uint32_t i = start[k]; i < start[k + 1]; ++i) {
                 const std::size_t t = binned[i];
                 prepare(local, t);
-                raster_one<Depth, Interp, HasDepth>(local, scissored, vertices[indices[3 * t]],
-                                                    vertices[indices[3 * t + 1]], vertices[indices[3 * t + 2]],
-                                                    provoking_slot, target, overflow);
+                const prepared_vertex* corners[3];
+                corners_of(t, corners);
+                raster_prepared<Depth, Interp, HasDepth>(local, scissored, vertices[indices[3 * t]],
+                                                         vertices[indices[3 * t + 1]], vertices[indices[3 * t + 2]],
+                                                         corners, provoking_slot, target, overflow);
             }
         }
         finish_program(local, overflow);

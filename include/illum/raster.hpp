@@ -262,6 +262,9 @@ inline std::int64_t fixed_cross(const std::int64_t* x, const std::int64_t* y) no
 
 /// Snaps and orients a window-space triangle; returns false when it has zero area or covers
 /// no pixel centre of the scissor box. `cross` gets the signed doubled area before orienting.
+inline bool orient_snapped(const raster_context& ctx, const std::int64_t* x, const std::int64_t* y,
+                           fixed_triangle& out, std::int64_t& cross) noexcept;
+
 inline bool snap_triangle(const raster_context& ctx, const window_vertex* v, fixed_triangle& out,
                           std::int64_t& cross) noexcept {
     const int bits = ctx.subpixel_bits;
@@ -270,6 +273,14 @@ inline bool snap_triangle(const raster_context& ctx, const window_vertex* v, fix
         x[i] = snap(v[i].x - 0.5f, bits); // pixel centres land on integer multiples of 2^bits
         y[i] = snap(v[i].y - 0.5f, bits);
     }
+    return orient_snapped(ctx, x, y, out, cross);
+}
+
+/// snap_triangle's second half, for corners already snapped (x, y: 2^bits fixed point, pixel
+/// centres on integer multiples of 2^bits).
+inline bool orient_snapped(const raster_context& ctx, const std::int64_t* x, const std::int64_t* y,
+                           fixed_triangle& out, std::int64_t& cross) noexcept {
+    const int bits = ctx.subpixel_bits;
     cross = fixed_cross(x, y);
     if (cross == 0) return false;
     const int order[3] = {0, cross > 0 ? 1 : 2, cross > 0 ? 2 : 1};
@@ -464,47 +475,107 @@ struct direct_triangle {
     bool front = true;
 };
 
+/// What classify_triangle needs of one vertex, computed once per vertex (the tiled driver
+/// computes it once for all the triangles sharing the vertex): finiteness, the outcode, whether
+/// the vertex can be drawn without clipping (between near and far, w >= min_clip_w, inside
+/// the guard band) and, when it can, its window position and snapped corner.
+struct prepared_vertex {
+    window_vertex win;  // drawable only
+    std::int64_t x, y;  // snap(win.x - 0.5), snap(win.y - 0.5): pixel centres on multiples of 2^bits; drawable only
+    unsigned code;      // outcode(); finite only
+    bool finite, drawable;
+};
+
+/// classify_triangle's per-vertex part for clip-space position p.
+inline prepared_vertex prepare_vertex(const raster_context& ctx, const glm::vec4& p) noexcept {
+    prepared_vertex v{};
+    v.finite = finite4(p);
+    if (!v.finite) return v;
+    v.code = outcode(p);
+    const double w = p.w;
+    v.drawable = (v.code & 0x30u) == 0 && w >= min_clip_w && std::abs(double(p.x)) <= ctx.guard_x * w &&
+                 std::abs(double(p.y)) <= ctx.guard_y * w;
+    if (!v.drawable) return v;
+    const float inv_w = 1.0f / p.w;
+    v.win = {p.x * inv_w * ctx.scale_x + ctx.offset_x, p.y * inv_w * ctx.scale_y + ctx.offset_y,
+             p.z * inv_w * ctx.scale_z + ctx.offset_z, inv_w};
+    v.x = snap(v.win.x - 0.5f, ctx.subpixel_bits);
+    v.y = snap(v.win.y - 0.5f, ctx.subpixel_bits);
+    return v;
+}
+
+/// classify_triangle from its prepared corners (any scissor of the same draw: the prepared
+/// data depends only on the viewport transform, the guard band and subpixel_bits).
+inline triangle_path classify_prepared(const raster_context& ctx, const prepared_vertex* const v[3],
+                                       direct_triangle& out) noexcept {
+    if (!v[0]->finite || !v[1]->finite || !v[2]->finite) return triangle_path::rejected;
+    if (v[0]->code & v[1]->code & v[2]->code) return triangle_path::rejected; // entirely outside one plane
+    if (!(v[0]->drawable && v[1]->drawable && v[2]->drawable)) return triangle_path::clipped;
+    const std::int64_t x[3] = {v[0]->x, v[1]->x, v[2]->x}, y[3] = {v[0]->y, v[1]->y, v[2]->y};
+    for (int i = 0; i < 3; ++i) out.win[i] = v[i]->win;
+    std::int64_t cross = 0;
+    if (!orient_snapped(ctx, x, y, out.tri, cross)) return triangle_path::rejected;
+    out.front = is_front_facing(ctx, double(cross));
+    if (!survives_cull(ctx.cull, out.front)) return triangle_path::rejected;
+    return triangle_path::direct;
+}
+
 /// Rejects a triangle that certainly writes nothing (a non-finite corner, all corners outside
 /// one view-volume plane; unclipped: zero snapped area or culled), sends it to the clipper
 /// when a corner is beyond the near/far planes, below w = min_clip_w or outside the guard band,
 /// and otherwise transforms, snaps and classifies it into `out`.
 inline triangle_path classify_triangle(const raster_context& ctx, const glm::vec4* const pos[3],
                                        direct_triangle& out) noexcept {
-    if (!finite4(*pos[0]) || !finite4(*pos[1]) || !finite4(*pos[2])) return triangle_path::rejected;
-    const unsigned code_a = outcode(*pos[0]), code_b = outcode(*pos[1]), code_c = outcode(*pos[2]);
-    if (code_a & code_b & code_c) return triangle_path::rejected; // entirely outside one plane
-    bool simple = ((code_a | code_b | code_c) & 0x30u) == 0;
-    for (int i = 0; i < 3 && simple; ++i) {
-        const glm::vec4& p = *pos[i];
-        const double w = p.w;
-        simple = w >= min_clip_w && std::abs(double(p.x)) <= ctx.guard_x * w && std::abs(double(p.y)) <= ctx.guard_y * w;
-    }
-    if (!simple) return triangle_path::clipped;
-    for (int i = 0; i < 3; ++i) {
-        const glm::vec4& p = *pos[i];
-        const float inv_w = 1.0f / p.w;
-        out.win[i] = {p.x * inv_w * ctx.scale_x + ctx.offset_x, p.y * inv_w * ctx.scale_y + ctx.offset_y,
-                      p.z * inv_w * ctx.scale_z + ctx.offset_z, inv_w};
-    }
-    std::int64_t cross = 0;
-    if (!snap_triangle(ctx, out.win, out.tri, cross)) return triangle_path::rejected;
-    out.front = is_front_facing(ctx, double(cross));
-    if (!survives_cull(ctx.cull, out.front)) return triangle_path::rejected;
-    return triangle_path::direct;
+    const prepared_vertex v[3] = {prepare_vertex(ctx, *pos[0]), prepare_vertex(ctx, *pos[1]),
+                                  prepare_vertex(ctx, *pos[2])};
+    const prepared_vertex* const corners[3] = {&v[0], &v[1], &v[2]};
+    return classify_prepared(ctx, corners, out);
 }
 
 /// The whole pipeline for one triangle: reject, clip if needed, transform, snap, cull,
 /// setup once, fill each piece.
 template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Overflow>
+void raster_classified(const Program& program, const raster_context& ctx,
+                       const clip_vertex<typename Program::varying>& a, const clip_vertex<typename Program::varying>& b,
+                       const clip_vertex<typename Program::varying>& c, int provoking_slot,
+                       const render_target<typename Program::colour_type>& target, const Overflow& overflow,
+                       triangle_path path, const direct_triangle& direct);
+
+template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Overflow>
 void raster_one(const Program& program, const raster_context& ctx, const clip_vertex<typename Program::varying>& a,
                 const clip_vertex<typename Program::varying>& b, const clip_vertex<typename Program::varying>& c,
                 int provoking_slot, const render_target<typename Program::colour_type>& target,
                 const Overflow& overflow) {
+    const glm::vec4* const pos[3] = {&a.position, &b.position, &c.position};
+    direct_triangle direct;
+    const triangle_path path = classify_triangle(ctx, pos, direct);
+    raster_classified<Depth, Interp, HasDepth>(program, ctx, a, b, c, provoking_slot, target, overflow, path, direct);
+}
+
+/// raster_one with the corners' prepare_vertex results given (the tiled driver's).
+template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Overflow>
+void raster_prepared(const Program& program, const raster_context& ctx,
+                     const clip_vertex<typename Program::varying>& a, const clip_vertex<typename Program::varying>& b,
+                     const clip_vertex<typename Program::varying>& c, const prepared_vertex* const prepared[3],
+                     int provoking_slot, const render_target<typename Program::colour_type>& target,
+                     const Overflow& overflow) {
+    direct_triangle direct;
+    const triangle_path path = classify_prepared(ctx, prepared, direct);
+    raster_classified<Depth, Interp, HasDepth>(program, ctx, a, b, c, provoking_slot, target, overflow, path, direct);
+}
+
+/// raster_one after classification: nothing (rejected), setup + fill (direct), or the
+/// clipping path.
+template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Overflow>
+void raster_classified(const Program& program, const raster_context& ctx,
+                       const clip_vertex<typename Program::varying>& a, const clip_vertex<typename Program::varying>& b,
+                       const clip_vertex<typename Program::varying>& c, int provoking_slot,
+                       const render_target<typename Program::colour_type>& target, const Overflow& overflow,
+                       triangle_path path, const direct_triangle& direct) {
     using V = typename Program::varying;
     const glm::vec4* const pos[3] = {&a.position, &b.position, &c.position};
     const V* original[3] = {&a.varying, &b.varying, &c.varying};
-    direct_triangle direct;
-    switch (classify_triangle(ctx, pos, direct)) {
+    switch (path) {
     case triangle_path::rejected: return;
     case triangle_path::direct: {
         const primitive<V> prim{{original[0], original[1], original[2]}, provoking_slot, direct.front};
