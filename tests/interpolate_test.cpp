@@ -78,6 +78,15 @@ static_assert(!Interpolator<missing_fragment, float_shader>);
 static_assert(!Interpolator<gouraud_shading, int>);
 static_assert(provoking_slot_v<flat_shading<>> == 2 && provoking_slot_v<flat_shading<flat_normal::first_vertex>> == 0);
 static_assert(provoking_slot_v<gouraud_shading> == 2 && !uses_vertex_normals_v<flat_shading<flat_normal::face_normal>>);
+// only flat shading with the face normal reads the face normal (the renderer skips it for the
+// others); an interpolator that does not say is given it
+struct silent_interpolator {};
+static_assert(uses_face_normal_v<flat_shading<flat_normal::face_normal>> && !uses_face_normal_v<flat_shading<>> &&
+              !uses_face_normal_v<flat_shading<flat_normal::first_vertex>> && !uses_face_normal_v<gouraud_shading> &&
+              !uses_face_normal_v<phong_shading> && uses_face_normal_v<silent_interpolator>);
+static_assert(lights_vertices_v<gouraud_shading> && lights_vertices_v<flat_shading<>> &&
+              !lights_vertices_v<flat_shading<flat_normal::face_normal>> && !lights_vertices_v<phong_shading> &&
+              !lights_vertices_v<silent_interpolator>);
 
 } // namespace
 

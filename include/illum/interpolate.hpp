@@ -56,7 +56,9 @@ struct no_triangle_state {};
 ///   the unit geometric normal of the triangle in eye space;
 /// - `fragment(shader, state, varying) -> colour`: once per pixel, from the interpolated varying.
 /// Optional: `static constexpr int provoking_slot` (which vertex is the provoking one, default
-/// 2 = last, as OpenGL) and `static constexpr bool uses_vertex_normals` (default true).
+/// 2 = last, as OpenGL), `static constexpr bool uses_vertex_normals` (default true),
+/// `uses_face_normal` (default true; false: triangle() ignores its face_normal, which is then
+/// not computed) and `lights_vertices` (default false, see lights_vertices_v).
 template <class I, class Shader>
 concept Interpolator =
     SurfaceShader<Shader> && requires { typename I::template varying<Shader>; } &&
@@ -91,6 +93,14 @@ inline constexpr int provoking_slot_v = [] {
 template <class I>
 inline constexpr bool uses_vertex_normals_v = [] {
     if constexpr (requires { I::uses_vertex_normals; }) return bool(I::uses_vertex_normals);
+    else return true;
+}();
+
+/// Whether interpolator I reads the face normal triangle() is given (true unless it declares
+/// `uses_face_normal = false`): the renderer computes it per triangle only when it is read.
+template <class I>
+inline constexpr bool uses_face_normal_v = [] {
+    if constexpr (requires { I::uses_face_normal; }) return bool(I::uses_face_normal);
     else return true;
 }();
 
@@ -130,6 +140,7 @@ struct flat_shading {
     static constexpr int provoking_slot = Which == flat_normal::first_vertex ? 0 : 2;
     static constexpr bool uses_vertex_normals = Which != flat_normal::face_normal;
     static constexpr bool lights_vertices = Which != flat_normal::face_normal;
+    static constexpr bool uses_face_normal = Which == flat_normal::face_normal;
 
     template <class Shader>
     using varying = std::conditional_t<Which == flat_normal::face_normal, surface_point<typename Shader::value_type>,
@@ -169,6 +180,7 @@ struct flat_shading {
 /// reaches no vertex is missed.
 struct gouraud_shading {
     static constexpr bool lights_vertices = true;
+    static constexpr bool uses_face_normal = false;
 
     template <class Shader>
     using varying = typename Shader::colour_type;
@@ -193,6 +205,8 @@ struct gouraud_shading {
 /// policy has renormalize == false; a zero interpolated normal gives N = 0: only the
 /// ambient and emission terms), and the equation evaluated per pixel.
 struct phong_shading {
+    static constexpr bool uses_face_normal = false;
+
     template <class Shader>
     using varying = surface_point<typename Shader::value_type>;
 

@@ -179,10 +179,12 @@ public:
         const auto run = [&]<bool HasDepth>() {
             if constexpr (Exec::tiled) {
                 const auto prepare = [&](program_type& p, std::size_t t) {
-                    const std::uint32_t i0 = m.indices[3 * t], i1 = m.indices[3 * t + 1], i2 = m.indices[3 * t + 2];
-                    p.face_normal = safe_normalize(
-                        glm::cross(eye_positions[i1] - eye_positions[i0], eye_positions[i2] - eye_positions[i0]),
-                        exact_math{});
+                    if constexpr (uses_face_normal_v<Interp>) {
+                        const std::uint32_t i0 = m.indices[3 * t], i1 = m.indices[3 * t + 1], i2 = m.indices[3 * t + 2];
+                        p.face_normal = safe_normalize(
+                            glm::cross(eye_positions[i1] - eye_positions[i0], eye_positions[i2] - eye_positions[i0]),
+                            exact_math{});
+                    }
                 };
                 detail::draw_tiled<Depth, ScreenInterpolation, HasDepth>(
                     execution_.thread_count(), execution_.tile_size(), program, prepare, ctx,
@@ -192,9 +194,10 @@ public:
             }
             for (std::size_t t = 0; t + 2 < m.indices.size(); t += 3) {
                 const std::uint32_t i0 = m.indices[t], i1 = m.indices[t + 1], i2 = m.indices[t + 2];
-                program.face_normal = safe_normalize(
-                    glm::cross(eye_positions[i1] - eye_positions[i0], eye_positions[i2] - eye_positions[i0]),
-                    exact_math{});
+                if constexpr (uses_face_normal_v<Interp>)
+                    program.face_normal = safe_normalize(
+                        glm::cross(eye_positions[i1] - eye_positions[i0], eye_positions[i2] - eye_positions[i0]),
+                        exact_math{});
                 detail::raster_one<Depth, ScreenInterpolation, HasDepth>(program, ctx, vertices[i0], vertices[i1],
                                                                          vertices[i2], provoking_slot_v<Interp>,
                                                                          target, overflow_);
