@@ -3,6 +3,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <limits>
+
 #include <cstdint>
 #include <vector>
 
@@ -28,6 +30,34 @@ TEST_CASE("mesh::validate keeps its rules", "[mesh]") {
     CHECK_THROWS_AS(m.validate(), invalid_parameter);
     m.indices = {0, 1};
     CHECK_THROWS_AS(m.validate(), invalid_parameter);
+}
+
+TEST_CASE("mesh::validate rejects every non-finite component and names a bad index", "[mesh]") {
+    mesh m;
+    m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+    m.normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+    m.indices = {0, 1, 2, 2, 1, 3};
+    const float big = std::numeric_limits<float>::max(), tiny = std::numeric_limits<float>::denorm_min();
+    m.positions[3] = {big, -big, tiny};
+    CHECK_NOTHROW(m.validate()); // the extremes of the finite floats pass
+    for (float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                      -std::numeric_limits<float>::infinity()})
+        for (int vertex = 0; vertex < 4; ++vertex)
+            for (int c = 0; c < 3; ++c) {
+                mesh p = m, n = m;
+                p.positions[std::size_t(vertex)][c] = bad;
+                n.normals[std::size_t(vertex)][c] = bad;
+                CHECK_THROWS_WITH(p.validate(), Catch::Contains("positions must be finite"));
+                CHECK_THROWS_WITH(n.validate(), Catch::Contains("normals must be finite"));
+            }
+    m.indices = {0, 1, 2, 3, 7, 1};
+    CHECK_THROWS_WITH(m.validate(), Catch::Contains("index 7 out of range (4 positions)"));
+    m.indices = {0, 1, 4};
+    CHECK_THROWS_WITH(m.validate(), Catch::Contains("index 4 out of range"));
+    m.indices = {};
+    m.positions.clear();
+    m.normals.clear();
+    CHECK_NOTHROW(m.validate());
 }
 
 TEST_CASE("triangulate_polygons splits polygons into fans keeping the winding", "[mesh]") {

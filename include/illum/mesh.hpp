@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -17,6 +18,20 @@
 #include "error.hpp"
 
 namespace illum {
+
+namespace detail {
+/// Whether every component of every vector is finite: exponent field not all ones, tested on
+/// the bits without a branch per element.
+inline bool all_finite(const std::vector<glm::vec3>& v) noexcept {
+    std::uint32_t bad = 0;
+    for (const glm::vec3& p : v)
+        for (int c = 0; c < 3; ++c) {
+            const std::uint32_t bits = std::bit_cast<std::uint32_t>(p[c]);
+            bad |= std::uint32_t((bits & 0x7f800000u) == 0x7f800000u);
+        }
+    return bad == 0;
+}
+} // namespace detail
 
 /// An indexed triangle mesh: `indices` holds 3 entries per triangle, each < positions.size().
 /// `normals` is empty or has one unit normal per position (vertex normals).
@@ -33,16 +48,17 @@ struct mesh {
         detail::require(indices.size() % 3 == 0, "mesh", "indices.size() must be a multiple of 3");
         detail::require(normals.empty() || normals.size() == positions.size(), "mesh",
                         "normals must be empty or one per position");
-        for (std::uint32_t i : indices)
-            if (i >= positions.size())
-                detail::fail("mesh", ("index " + std::to_string(i) + " out of range (" +
-                                      std::to_string(positions.size()) + " positions)").c_str());
-        for (const auto& p : positions)
-            detail::require(detail::is_finite(p.x) && detail::is_finite(p.y) && detail::is_finite(p.z), "mesh",
-                            "positions must be finite");
-        for (const auto& n : normals)
-            detail::require(detail::is_finite(n.x) && detail::is_finite(n.y) && detail::is_finite(n.z), "mesh",
-                            "normals must be finite");
+        // one branch-free pass per array (the compiler vectorises it); the message comes from a
+        // second look only when something is wrong
+        std::uint32_t largest = 0;
+        for (std::uint32_t i : indices) largest = i > largest ? i : largest;
+        if (!indices.empty() && largest >= positions.size())
+            for (std::uint32_t i : indices)
+                if (i >= positions.size())
+                    detail::fail("mesh", ("index " + std::to_string(i) + " out of range (" +
+                                          std::to_string(positions.size()) + " positions)").c_str());
+        detail::require(detail::all_finite(positions), "mesh", "positions must be finite");
+        detail::require(detail::all_finite(normals), "mesh", "normals must be finite");
     }
 };
 
