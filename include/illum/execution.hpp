@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <exception>
+#include <memory>
 #include <span>
 #include <thread>
 #include <type_traits>
@@ -91,6 +92,8 @@ namespace detail {
 inline constexpr unsigned max_execution_threads = 1024;
 inline constexpr int max_tile_size = 1 << 16;
 inline constexpr std::size_t max_tiles = std::size_t(1) << 16;
+/// Bound on binners x tiles per-tile counters of the parallel binning (16 MB of them).
+inline constexpr std::size_t max_bin_counters = std::size_t(1) << 21;
 
 /// Throws invalid_parameter for a tiled policy with threads outside [1, 1024] or tile
 /// outside [1, 2^16]; nothing to check for sequential policies.
@@ -221,45 +224,63 @@ void draw_tiled(unsigned threads, int tile, const Program& program, const Prepar
     const std::size_t triangles = indices.size() / 3;
     if (triangles == 0) return;
     // phase 2a: every vertex's part of the classification, once (a vertex is shared by
-    // several triangles and their tiles), then the tile range of every triangle (columns,
-    // rows; empty when it draws nothing)
-    std::vector<prepared_vertex> prepared(vertices.size());
+    // several triangles and their tiles); buffers that are fully written are not zeroed first
+    const std::unique_ptr<prepared_vertex[]> prepared(new prepared_vertex[vertices.size()]);
     parallel_for(threads, vertices.size(),
                  [&](std::size_t i) { prepared[i] = prepare_vertex(ctx, vertices[i].position); });
     const auto corners_of = [&](std::size_t t, const prepared_vertex* (&corners)[3]) {
         for (int k = 0; k < 3; ++k) corners[k] = &prepared[indices[3 * t + std::size_t(k)]];
     };
+    // phase 2b: the tile range of every triangle (columns, rows; empty when it draws nothing),
+    // each binner counting its contiguous share of the triangles per tile
     struct tile_range {
         std::int32_t c0, c1, r0, r1;
     };
-    std::vector<tile_range> ranges(triangles);
-    parallel_for(threads, triangles, [&](std::size_t t) {
-        int box[4];
-        const prepared_vertex* corners[3];
-        corners_of(t, corners);
-        if (!triangle_pixel_box(ctx, corners, box) || box[0] >= box[1] || box[2] >= box[3]) {
-            ranges[t] = {0, 0, 0, 0};
-            return;
-        }
-        ranges[t] = {grid.tile_of(box[0] - grid.x0), grid.tile_of(box[1] - 1 - grid.x0) + 1,
-                     grid.tile_of(box[2] - grid.y0), grid.tile_of(box[3] - 1 - grid.y0) + 1};
-    });
-    // phase 2b: counting sort into per-tile lists, submission order kept
+    const std::unique_ptr<tile_range[]> ranges(new tile_range[triangles]);
     const std::size_t tiles = grid.count();
-    std::vector<std::uint32_t> start(tiles + 1, 0);
-    for (const tile_range& r : ranges)
+    const unsigned binners = unsigned(
+        std::max<std::size_t>(1, std::min<std::size_t>({threads, triangles, max_bin_counters / tiles})));
+    std::vector<std::size_t> slot(std::size_t(binners) * tiles, 0); // [binner][tile]
+    const auto each_tile = [&](const tile_range& r, const auto& f) {
         for (int y = r.r0; y < r.r1; ++y)
-            for (int x = r.c0; x < r.c1; ++x) ++start[std::size_t(y) * grid.columns + x + 1];
-    for (std::size_t i = 0; i < tiles; ++i) start[i + 1] += start[i];
-    std::vector<std::uint32_t> binned(start[tiles]);
-    {
-        std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-        for (std::size_t t = 0; t < triangles; ++t) {
-            const tile_range& r = ranges[t];
-            for (int y = r.r0; y < r.r1; ++y)
-                for (int x = r.c0; x < r.c1; ++x) binned[fill[std::size_t(y) * grid.columns + x]++] = std::uint32_t(t);
+            for (int x = r.c0; x < r.c1; ++x) f(std::size_t(y) * std::size_t(grid.columns) + std::size_t(x));
+    };
+    run_workers(binners, [&](unsigned w) {
+        const auto [begin, end] = chunk(triangles, binners, w);
+        std::size_t* count = &slot[std::size_t(w) * tiles];
+        for (std::size_t t = begin; t < end; ++t) {
+            int box[4];
+            const prepared_vertex* corners[3];
+            corners_of(t, corners);
+            if (!triangle_pixel_box(ctx, corners, box) || box[0] >= box[1] || box[2] >= box[3]) {
+                ranges[t] = {0, 0, 0, 0};
+                continue;
+            }
+            ranges[t] = {grid.tile_of(box[0] - grid.x0), grid.tile_of(box[1] - 1 - grid.x0) + 1,
+                         grid.tile_of(box[2] - grid.y0), grid.tile_of(box[3] - 1 - grid.y0) + 1};
+            each_tile(ranges[t], [&](std::size_t k) { ++count[k]; });
+        }
+    });
+    // phase 2c: tile k's list is binner 0's triangles of k, then binner 1's, ...: submission
+    // order; each binner then writes its triangles from its own first slot in every list
+    std::vector<std::size_t> start(tiles + 1);
+    std::size_t total = 0;
+    for (std::size_t k = 0; k < tiles; ++k) {
+        start[k] = total;
+        for (unsigned w = 0; w < binners; ++w) {
+            const std::size_t n = slot[std::size_t(w) * tiles + k];
+            slot[std::size_t(w) * tiles + k] = total;
+            total += n;
         }
     }
+    start[tiles] = total;
+    const std::unique_ptr<std::uint32_t[]> binned(new std::uint32_t[total]);
+    run_workers(binners, [&](unsigned w) {
+        const auto [begin, end] = chunk(triangles, binners, w);
+        std::size_t* fill = &slot[std::size_t(w) * tiles];
+        for (std::size_t t = begin; t < end; ++t)
+            each_tile(ranges[t], [&](std::size_t k) { binned[fill[k]++] = std::uint32_t(t); });
+    });
     // phase 3: workers take tiles
     std::atomic<std::size_t> next{0};
     const unsigned workers = unsigned(std::min<std::size_t>(threads, tiles));
@@ -275,7 +296,7 @@ void draw_tiled(unsigned threads, int tile, const Program& program, const Prepar
             scissored.column_end = std::min(scissored.column_begin + grid.size, grid.x1);
             scissored.row_begin = grid.y0 + ty * grid.size;
             scissored.row_end = std::min(scissored.row_begin + grid.size, grid.y1);
-            for (std::uint32_t i = start[k]; i < start[k + 1]; ++i) {
+            for (std::size_t i = start[k]; i < start[k + 1]; ++i) {
                 const std::size_t t = binned[i];
                 prepare(local, t);
                 const prepared_vertex* corners[3];
