@@ -347,36 +347,69 @@ inline bool trim_span(std::int64_t e, std::int64_t step, int first, int& begin, 
     return begin < end;
 }
 
-/// Walks one snapped triangle: the hot loop. Edge functions are exact 64-bit integers
-/// stepped per pixel; a centre on an edge is inside only when the rule owns that edge. Each
-/// covered pixel that passes the depth test (which writes its depth) is handed to
-/// emit(destination pixel, interpolated varying). fill_triangle shades it at once, the SIMD
-/// fragment queue (simd_raster.hpp) stores it for a batch: both see the same fragments.
-template <DepthTest Depth, Interpolation Interp, bool HasDepth, class V, class Pixel, class Emit>
-void for_each_fragment(const raster_context& ctx, const fixed_triangle& tri, const window_vertex* win,
-                       const V* const* vars, const render_target<Pixel>& target, Emit&& emit) {
-    const int bits = ctx.subpixel_bits;
-    // edge k is opposite corner k: from corner k+1 to corner k+2; its value weights corner k
+/// The per-triangle constants of a walk over a snapped triangle (for_each_fragment and the
+/// SIMD span walker of detail/raster_simd.hpp share them). Edge k is opposite corner k (from
+/// corner k+1 to corner k+2) and its value weights corner k; `bias[k]` is 1 when the edge
+/// does not own the centres on it (the fill rule), so a pixel is covered when e_k - bias_k >=
+/// 0 for every k.
+struct triangle_walk {
     std::int64_t step_x[3], step_y[3], bias[3], origin[3];
+    std::int64_t column_step[3]; // edge value increment per pixel column: step_x << bits
+    float area;                  // float(twice_area) > 0
+    std::array<float, 3> inv_w;  // 1/w of the corners scaled so the largest is 1
+    float z[3];                  // window z of the corners
+    int bits;
+    bool trim; // wide bounding box: rows are narrowed with trim_span
+
+    /// Edge value k at pixel (column, row), exact.
+    std::int64_t edge_at(int k, int column, int row) const noexcept {
+        return origin[k] + step_x[k] * (std::int64_t(column) << bits) + step_y[k] * (std::int64_t(row) << bits);
+    }
+
+    /// The columns of image row `row` to test, [begin, end) (the bounding box, narrowed for
+    /// wide triangles), and the edge values at column `begin`; false when no column can be
+    /// covered. Every covered pixel of the row lies in the span.
+    bool row_span(const fixed_triangle& tri, int row, int& begin, int& end, std::int64_t (&e)[3]) const noexcept {
+        begin = tri.column_begin;
+        end = tri.column_end;
+        for (int k = 0; k < 3; ++k) e[k] = edge_at(k, begin, row);
+        if (trim) {
+            // a conservative span (a superset of the covered columns; the exact test
+            // still decides each pixel), so wide triangles skip most of their bounding box
+            const int first = tri.column_begin;
+            if (!trim_span(e[0] - bias[0], column_step[0], first, begin, end) ||
+                !trim_span(e[1] - bias[1], column_step[1], first, begin, end) ||
+                !trim_span(e[2] - bias[2], column_step[2], first, begin, end))
+                return false;
+            const std::int64_t skipped = begin - tri.column_begin;
+            for (int k = 0; k < 3; ++k) e[k] += column_step[k] * skipped;
+        }
+        return true;
+    }
+};
+
+/// The walk constants of a snapped triangle and its window vertices.
+inline triangle_walk make_triangle_walk(const raster_context& ctx, const fixed_triangle& tri,
+                                        const window_vertex* win) noexcept {
+    triangle_walk w;
+    w.bits = ctx.subpixel_bits;
     for (int k = 0; k < 3; ++k) {
         const int i = (k + 1) % 3, j = (k + 2) % 3;
         const std::int64_t dx = tri.x[j] - tri.x[i], dy = tri.y[j] - tri.y[i];
         // E(P) = dx (P_y - y_i) - dy (P_x - x_i); increases towards the interior
-        step_x[k] = -dy;
-        step_y[k] = dx;
-        origin[k] = -dx * tri.y[i] + dy * tri.x[i];
+        w.step_x[k] = -dy;
+        w.step_y[k] = dx;
+        w.origin[k] = -dx * tri.y[i] + dy * tri.x[i];
         // interior to the right (dy < 0) = left edge; horizontal edge with interior below
         // (dx > 0) = top edge, interior above (dx < 0) = bottom edge
         const bool owned = dy < 0 || (dy == 0 && (ctx.top_rule ? dx > 0 : dx < 0));
-        bias[k] = owned ? 0 : 1;
+        w.bias[k] = owned ? 0 : 1;
+        w.column_step[k] = w.step_x[k] << w.bits;
     }
-    const float area = float(tri.twice_area);
+    w.area = float(tri.twice_area);
     const window_vertex& w0 = win[tri.slot[0]];
     const window_vertex& w1 = win[tri.slot[1]];
     const window_vertex& w2 = win[tri.slot[2]];
-    const V& v0 = *vars[tri.slot[0]];
-    const V& v1 = *vars[tri.slot[1]];
-    const V& v2 = *vars[tri.slot[2]];
     // 1/w scaled so the largest is 1 (weights only depend on ratios)
     double largest = w0.inv_w > w1.inv_w ? w0.inv_w : w1.inv_w;
     largest = w2.inv_w > largest ? w2.inv_w : largest;
@@ -384,31 +417,38 @@ void for_each_fragment(const raster_context& ctx, const fixed_triangle& tri, con
         const double s = double(inv_w) / largest;
         return float(s > min_scaled_inv_w ? s : min_scaled_inv_w);
     };
-    const std::array<float, 3> inv_w{scaled(w0.inv_w), scaled(w1.inv_w), scaled(w2.inv_w)};
-    const float z0 = w0.z, z1 = w1.z, z2 = w2.z;
-    const float depth_min = ctx.depth_min, depth_max = ctx.depth_max;
+    w.inv_w = {scaled(w0.inv_w), scaled(w1.inv_w), scaled(w2.inv_w)};
+    w.z[0] = w0.z;
+    w.z[1] = w1.z;
+    w.z[2] = w2.z;
+    w.trim = tri.column_end - tri.column_begin > 16;
+    return w;
+}
 
-    const std::int64_t sx0 = step_x[0] << bits, sx1 = step_x[1] << bits, sx2 = step_x[2] << bits;
-    const bool trim = tri.column_end - tri.column_begin > 16;
+/// Walks one snapped triangle: the hot loop. Edge functions are exact 64-bit integers
+/// stepped per pixel; a centre on an edge is inside only when the rule owns that edge. Each
+/// covered pixel that passes the depth test (which writes its depth) is handed to
+/// emit(destination pixel, interpolated varying), row by row, left to right. fill_triangle
+/// shades it at once, the SIMD fragment queue (simd_raster.hpp) stores it for a batch: both
+/// see the same fragments.
+template <DepthTest Depth, Interpolation Interp, bool HasDepth, class V, class Pixel, class Emit>
+void for_each_fragment(const raster_context& ctx, const fixed_triangle& tri, const window_vertex* win,
+                       const V* const* vars, const render_target<Pixel>& target, Emit&& emit) {
+    const triangle_walk walk = make_triangle_walk(ctx, tri, win);
+    const float area = walk.area;
+    const std::array<float, 3> inv_w = walk.inv_w;
+    const V& v0 = *vars[tri.slot[0]];
+    const V& v1 = *vars[tri.slot[1]];
+    const V& v2 = *vars[tri.slot[2]];
+    const float z0 = walk.z[0], z1 = walk.z[1], z2 = walk.z[2];
+    const float depth_min = ctx.depth_min, depth_max = ctx.depth_max;
+    const std::int64_t bias[3] = {walk.bias[0], walk.bias[1], walk.bias[2]};
+    const std::int64_t sx0 = walk.column_step[0], sx1 = walk.column_step[1], sx2 = walk.column_step[2];
     for (int row = tri.row_begin; row < tri.row_end; ++row) {
-        const std::int64_t py = std::int64_t(row) << bits;
-        int begin = tri.column_begin, end = tri.column_end;
-        const std::int64_t px = std::int64_t(begin) << bits;
-        std::int64_t e0 = origin[0] + step_x[0] * px + step_y[0] * py;
-        std::int64_t e1 = origin[1] + step_x[1] * px + step_y[1] * py;
-        std::int64_t e2 = origin[2] + step_x[2] * px + step_y[2] * py;
-        if (trim) {
-            // a conservative span (a superset of the covered columns; the exact test below
-            // still decides each pixel), so wide triangles skip most of their bounding box
-            const int first = tri.column_begin;
-            if (!trim_span(e0 - bias[0], sx0, first, begin, end) || !trim_span(e1 - bias[1], sx1, first, begin, end) ||
-                !trim_span(e2 - bias[2], sx2, first, begin, end))
-                continue;
-            const std::int64_t skipped = begin - tri.column_begin;
-            e0 += sx0 * skipped;
-            e1 += sx1 * skipped;
-            e2 += sx2 * skipped;
-        }
+        int begin, end;
+        std::int64_t e[3];
+        if (!walk.row_span(tri, row, begin, end, e)) continue;
+        std::int64_t e0 = e[0], e1 = e[1], e2 = e[2];
         Pixel* colour_row = target.colour.row(row);
         [[maybe_unused]] float* depth_row = nullptr;
         if constexpr (HasDepth) depth_row = target.depth.row(row);

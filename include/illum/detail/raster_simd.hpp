@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <concepts>
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
@@ -13,34 +14,65 @@
 namespace illum::detail {
 
 /// Covered, depth-passed fragments waiting to be shaded together: their interpolated Phong
-/// varyings (eye-space position and unnormalised normal) and where their colours go. Stored
-/// colours land in push order, so a pixel written twice keeps the later fragment's colour,
-/// exactly as with immediate stores.
+/// varyings (eye-space position and unnormalised normal), one aligned array per component
+/// (structure of arrays: a batch loads each with one vector load), and where their colours
+/// go. Room for two batches, so a SIMD span appends its lanes without a check per lane.
+/// Stored colours land in push order, so a pixel written twice keeps the later fragment's
+/// colour, exactly as with immediate stores.
 template <class Shader, class B>
 struct phong_fragment_queue {
+    using batch = B;
     static constexpr std::size_t lanes = B::size();
+    static constexpr std::size_t capacity = 2 * lanes;
+    static constexpr std::size_t alignment = std::experimental::memory_alignment_v<B>;
     using varying = surface_point<float>;
     using colour_type = typename Shader::colour_type;
+    /// component k of the varying: 0-2 position x, y, z; 3-5 normal x, y, z
+    static constexpr std::size_t components = 6;
 
-    varying point[lanes];
-    colour_type* destination[lanes];
+    alignas(alignment) float component[components][capacity];
+    colour_type* destination[capacity];
     std::size_t count = 0;
 
-    /// Shades the queued fragments as one batch (the same shader template on batch_vec3<B>,
-    /// the normal renormalised as phong_shading::fragment does), stores overflow.map(colour)
-    /// of each, and empties the queue. Lanes past `count` repeat the last fragment.
+    /// Appends one fragment (count < capacity).
+    void push(colour_type* pixel, const varying& v) noexcept {
+        component[0][count] = v.position.x;
+        component[1][count] = v.position.y;
+        component[2][count] = v.position.z;
+        component[3][count] = v.normal.x;
+        component[4][count] = v.normal.y;
+        component[5][count] = v.normal.z;
+        destination[count] = pixel;
+        ++count;
+    }
+
+    /// Appends lanes i in [first, last] with keep[i] of the per-component arrays
+    /// value[k][i], destination pixel + i, in lane order (count + last - first < capacity).
+    /// Each lane is written at `count` and kept by advancing count: no branch per lane.
+    template <std::size_t N>
+    void append(colour_type* pixel, const float (&value)[components][N], const bool* keep, std::size_t first,
+                std::size_t last) noexcept {
+        std::size_t n = count;
+        for (std::size_t i = first; i <= last; ++i) {
+            for (std::size_t k = 0; k < components; ++k) component[k][n] = value[k][i];
+            destination[n] = pixel + i;
+            n += keep[i] ? 1 : 0;
+        }
+        count = n;
+    }
+
+    /// Shades the first min(count, lanes) fragments as one batch (the same shader template on
+    /// batch_vec3<B>, the normal renormalised as phong_shading::fragment does), stores
+    /// overflow.map(colour) of each in order and moves the rest to the front. Lanes past
+    /// `count` repeat the last fragment. count must be > 0.
     template <class Overflow>
-    void flush(const Shader& shader, const Overflow& overflow) noexcept {
-        if (count == 0) return;
-        const std::size_t last = count - 1;
-        const auto at = [&](std::size_t i) -> const varying& { return point[i < last ? i : last]; };
-        const auto lanes_of = [&](auto member) { return B([&](auto i) { return member(at(i)); }); };
-        const batch_vec3<B> p{lanes_of([](const varying& v) { return v.position.x; }),
-                              lanes_of([](const varying& v) { return v.position.y; }),
-                              lanes_of([](const varying& v) { return v.position.z; })};
-        const batch_vec3<B> n{lanes_of([](const varying& v) { return v.normal.x; }),
-                              lanes_of([](const varying& v) { return v.normal.y; }),
-                              lanes_of([](const varying& v) { return v.normal.z; })};
+    void shade_batch(const Shader& shader, const Overflow& overflow) noexcept {
+        const std::size_t shaded_count = count < lanes ? count : lanes;
+        for (std::size_t k = 0; k < components; ++k)
+            for (std::size_t i = count; i < lanes; ++i) component[k][i] = component[k][count - 1];
+        const auto load = [&](std::size_t k) { return B(component[k], std::experimental::vector_aligned); };
+        const batch_vec3<B> p{load(0), load(1), load(2)};
+        const batch_vec3<B> n{load(3), load(4), load(5)};
         using M = std::remove_cvref_t<decltype(shader.math())>;
         const auto colour = [&] {
             if constexpr (M::renormalize)
@@ -48,31 +80,226 @@ struct phong_fragment_queue {
             else
                 return shader(p, n);
         }();
-        for (std::size_t i = 0; i < count; ++i) {
+        constexpr std::size_t channels = colour_type::channels;
+        alignas(alignment) float shaded[channels][lanes];
+        for (std::size_t ch = 0; ch < channels; ++ch)
+            colour.c[ch].copy_to(shaded[ch], std::experimental::vector_aligned);
+        for (std::size_t i = 0; i < shaded_count; ++i) {
             colour_type c{};
-            for (std::size_t ch = 0; ch < colour_type::channels; ++ch) c.c[ch] = colour.c[ch][i];
+            for (std::size_t ch = 0; ch < channels; ++ch) c.c[ch] = shaded[ch][i];
             *destination[i] = overflow.map(c);
         }
-        count = 0;
+        for (std::size_t i = lanes; i < count; ++i) {
+            for (std::size_t k = 0; k < components; ++k) component[k][i - lanes] = component[k][i];
+            destination[i - lanes] = destination[i];
+        }
+        count -= shaded_count;
+    }
+
+    /// Shades every queued fragment (batches of `lanes`, the last one partial) and empties the
+    /// queue.
+    template <class Overflow>
+    void flush(const Shader& shader, const Overflow& overflow) noexcept {
+        while (count > 0) shade_batch(shader, overflow);
     }
 };
 
+/// Lane-wise Depth::pass for the built-in depth tests (the same comparison per lane, NaN
+/// included); user-defined depth tests have none and take for_each_fragment's scalar walk.
+template <class Depth>
+struct depth_lanes;
+template <>
+struct depth_lanes<depth_never> {
+    template <class B>
+    static typename B::mask_type pass(const B&, const B&) noexcept { return typename B::mask_type(false); }
+};
+template <>
+struct depth_lanes<depth_less> {
+    template <class B>
+    static typename B::mask_type pass(const B& incoming, const B& stored) noexcept { return incoming < stored; }
+};
+template <>
+struct depth_lanes<depth_equal> {
+    template <class B>
+    static typename B::mask_type pass(const B& incoming, const B& stored) noexcept { return incoming == stored; }
+};
+template <>
+struct depth_lanes<depth_lequal> {
+    template <class B>
+    static typename B::mask_type pass(const B& incoming, const B& stored) noexcept { return incoming <= stored; }
+};
+template <>
+struct depth_lanes<depth_greater> {
+    template <class B>
+    static typename B::mask_type pass(const B& incoming, const B& stored) noexcept { return incoming > stored; }
+};
+template <>
+struct depth_lanes<depth_notequal> {
+    template <class B>
+    static typename B::mask_type pass(const B& incoming, const B& stored) noexcept { return incoming != stored; }
+};
+template <>
+struct depth_lanes<depth_gequal> {
+    template <class B>
+    static typename B::mask_type pass(const B& incoming, const B& stored) noexcept { return incoming >= stored; }
+};
+template <>
+struct depth_lanes<depth_always> {
+    template <class B>
+    static typename B::mask_type pass(const B&, const B&) noexcept { return typename B::mask_type(true); }
+};
+
+/// Whether the SIMD span walker handles Depth and Interp on batch B: a built-in depth test and
+/// an interpolation whose weights() also takes arrays of batches (perspective_correct and
+/// screen_linear do, with the same operations per lane).
+template <class Depth, class Interp, class B>
+inline constexpr bool walks_in_lanes =
+    requires(const B& a) { depth_lanes<Depth>::pass(a, a); } &&
+    requires(const std::array<B, 3>& b) {
+        { Interp::weights(b, b) } -> std::same_as<std::array<B, 3>>;
+    };
+
+/// Whether every edge value the span walker can compute for this triangle (its bounding box,
+/// extended by a batch of columns to the right) lies in [-2^29, 2^29], so lanes hold them
+/// exactly as 32-bit integers and their differences fit too. Edge values are linear in column
+/// and row, so the corners of that box bound them.
+inline bool edges_fit_32(const triangle_walk& walk, const fixed_triangle& tri, int lanes) noexcept {
+    constexpr std::int64_t limit = std::int64_t(1) << 29;
+    const int columns[2] = {tri.column_begin, tri.column_end + lanes};
+    const int rows[2] = {tri.row_begin, tri.row_end - 1};
+    for (int k = 0; k < 3; ++k)
+        for (int c : columns)
+            for (int r : rows) {
+                const std::int64_t e = walk.edge_at(k, c, r);
+                if (e > limit || e < -limit) return false;
+            }
+    return true;
+}
+
 /// The fill of batched_phong_program: raster.hpp's for_each_fragment (the same coverage,
 /// depth test and interpolation as fill_triangle), each fragment queued instead of shaded.
+/// When walks_in_lanes and edges_fit_32 allow (and the bounding box spans at least a quarter
+/// of a batch of columns), each row span is walked B::size() columns at a
+/// time: per lane the same exact integer edge values and fill rule, the same IEEE operations
+/// for b_i = float(e_i) / area, z, its clamp, the depth test and write, the weights and the
+/// varying v0 * w0 + v1 * w1 + v2 * w2 (component by component, in surface_point's order),
+/// and the surviving lanes are queued left to right, so the queue receives exactly
+/// for_each_fragment's fragments, in its order, with its bits. Depth is read and written only
+/// at columns of the span.
 struct phong_batch_fill {
     template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Overflow>
     static void fill(const Program& program, const typename Program::triangle_state&, const raster_context& ctx,
                      const fixed_triangle& tri, const window_vertex* win, const typename Program::varying* const* vars,
                      const render_target<typename Program::colour_type>& target, const Overflow& overflow) {
         using V = typename Program::varying;
+        using queue_type = std::remove_cvref_t<decltype(program.queue)>;
+        using B = typename queue_type::batch;
         auto& queue = program.queue;
+        const triangle_walk walk = make_triangle_walk(ctx, tri, win);
+        if constexpr (walks_in_lanes<Depth, Interp, B>) {
+            // bounding boxes narrower than a quarter batch: the scalar walk is cheaper
+            if (tri.column_end - tri.column_begin >= int(B::size() / 4) && edges_fit_32(walk, tri, int(B::size()))) {
+                walk_spans<Depth, Interp, HasDepth>(program, ctx, walk, tri, vars, target, overflow);
+                return;
+            }
+        }
         for_each_fragment<Depth, Interp, HasDepth>(ctx, tri, win, vars, target,
                                                    [&](typename Program::colour_type* pixel, const V& varying) {
-                                                       queue.point[queue.count] = varying;
-                                                       queue.destination[queue.count] = pixel;
-                                                       if (++queue.count == queue.lanes)
-                                                           queue.flush(*program.shader, overflow);
+                                                       queue.push(pixel, varying);
+                                                       if (queue.count == queue.lanes)
+                                                           queue.shade_batch(*program.shader, overflow);
                                                    });
+    }
+
+    /// The SIMD span walk (preconditions: walks_in_lanes, edges_fit_32).
+    template <class Depth, class Interp, bool HasDepth, class Program, class Overflow>
+    static void walk_spans(const Program& program, const raster_context& ctx, const triangle_walk& walk,
+                           const fixed_triangle& tri, const typename Program::varying* const* vars,
+                           const render_target<typename Program::colour_type>& target, const Overflow& overflow) {
+        namespace stdx = std::experimental;
+        using queue_type = std::remove_cvref_t<decltype(program.queue)>;
+        using B = typename queue_type::batch;
+        using I = stdx::rebind_simd_t<std::int32_t, B>;
+        using Pixel = typename Program::colour_type;
+        constexpr int lanes = int(B::size());
+        static_assert(int(I::size()) == lanes);
+        auto& queue = program.queue;
+
+        const I lane_index([](auto i) { return std::int32_t(i); });
+        const B lane_column([](auto i) { return float(i); });
+        I lane_step[3];
+        for (int k = 0; k < 3; ++k) lane_step[k] = lane_index * I(std::int32_t(walk.column_step[k]));
+        const std::int64_t chunk_step[3] = {walk.column_step[0] * lanes, walk.column_step[1] * lanes,
+                                            walk.column_step[2] * lanes};
+        const B area(walk.area);
+        const B bias[3] = {B(float(walk.bias[0])), B(float(walk.bias[1])), B(float(walk.bias[2]))};
+        const std::array<B, 3> inv_w{B(walk.inv_w[0]), B(walk.inv_w[1]), B(walk.inv_w[2])};
+        const B z0(walk.z[0]), z1(walk.z[1]), z2(walk.z[2]);
+        const B depth_min(ctx.depth_min), depth_max(ctx.depth_max);
+        // the six varying components of the corners, as queue_type numbers them
+        B corner[3][queue_type::components];
+        for (int j = 0; j < 3; ++j) {
+            const auto& v = *vars[tri.slot[j]];
+            const float c[queue_type::components] = {v.position.x, v.position.y, v.position.z,
+                                                     v.normal.x,   v.normal.y,   v.normal.z};
+            for (std::size_t k = 0; k < queue_type::components; ++k) corner[j][k] = B(c[k]);
+        }
+        alignas(queue_type::alignment) float lane_value[queue_type::components][lanes];
+
+        for (int row = tri.row_begin; row < tri.row_end; ++row) {
+            int begin, end;
+            std::int64_t e[3];
+            if (!walk.row_span(tri, row, begin, end, e)) continue;
+            Pixel* colour_row = target.colour.row(row);
+            [[maybe_unused]] float* depth_row = nullptr;
+            if constexpr (HasDepth) depth_row = target.depth.row(row);
+            for (int column = begin; column < end;
+                 column += lanes, e[0] += chunk_step[0], e[1] += chunk_step[1], e[2] += chunk_step[2]) {
+                const int n = end - column < lanes ? end - column : lanes; // lanes inside the span
+                // exact edge values as floats: float(e) >= bias <=> e >= bias (bias is 0 or
+                // 1, both exact, and the conversion is monotonic)
+                B f[3];
+                for (int k = 0; k < 3; ++k)
+                    f[k] = stdx::static_simd_cast<B>(I(std::int32_t(e[k])) + lane_step[k]);
+                auto covered = f[0] >= bias[0] && f[1] >= bias[1] && f[2] >= bias[2];
+                if (n < lanes) covered = covered && lane_column < B(float(n));
+                if (stdx::none_of(covered)) continue;
+                // lanes not covered get e_i = area (b_i = 1): finite, positive weight sums
+                std::array<B, 3> b;
+                for (int k = 0; k < 3; ++k) {
+                    where(!covered, f[k]) = area;
+                    b[k] = f[k] / area;
+                }
+                auto pass = covered;
+                if constexpr (HasDepth) {
+                    B z = b[0] * z0 + b[1] * z1 + b[2] * z2;
+                    B clamped = z;
+                    where(z > depth_max, clamped) = depth_max;
+                    where(z < depth_min, clamped) = depth_min;
+                    float* depth = depth_row + column;
+                    const B stored = n == lanes ? B(depth, stdx::element_aligned)
+                                                : B([&](auto i) { return int(i) < n ? depth[int(i)] : 0.0f; });
+                    pass = pass && depth_lanes<Depth>::pass(clamped, stored);
+                    if (stdx::none_of(pass)) continue;
+                    if (n == lanes) {
+                        where(pass, clamped).copy_to(depth, stdx::element_aligned);
+                    } else {
+                        for (int i = 0; i < n; ++i)
+                            if (pass[i]) depth[i] = clamped[i];
+                    }
+                }
+                const std::array<B, 3> w = Interp::weights(b, inv_w);
+                for (std::size_t k = 0; k < queue_type::components; ++k) {
+                    const B value = corner[0][k] * w[0] + corner[1][k] * w[1] + corner[2][k] * w[2];
+                    value.copy_to(lane_value[k], stdx::vector_aligned);
+                }
+                bool keep[lanes];
+                pass.copy_to(keep, stdx::element_aligned);
+                queue.append(colour_row + column, lane_value, keep, std::size_t(stdx::find_first_set(pass)),
+                             std::size_t(stdx::find_last_set(pass)));
+                if (queue.count >= queue.lanes) queue.shade_batch(*program.shader, overflow);
+            }
+        }
     }
 };
 
