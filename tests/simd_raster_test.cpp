@@ -121,12 +121,19 @@ void compare_paths(const Lights& lights, Math math = {}, ViewerT viewer = {}) {
 
 } // namespace
 
-TEST_CASE("simd_fragments runs Phong in batches and leaves other interpolators scalar", "[simd_raster]") {
+TEST_CASE("simd_fragments batches Phong and colour-varying interpolators, and leaves the others scalar",
+          "[simd_raster]") {
     using S = shader_for_t<C, all_lights, blinn_phong, infinite_viewer, exact_math>;
     STATIC_REQUIRE(std::is_same_v<simd_fragments<>::program<phong_shading, S>,
                                   detail::batched_phong_program<S, batch_f>>);
-    STATIC_REQUIRE(std::is_same_v<simd_fragments<>::program<gouraud_shading, S>, interpolator_program<gouraud_shading, S>>);
-    STATIC_REQUIRE(std::is_same_v<simd_fragments<>::program<flat_shading<>, S>, interpolator_program<flat_shading<>, S>>);
+    // colour varyings (Gouraud, flat at a provoking vertex) walk in batches; flat with the face
+    // normal carries a surface point and stays scalar
+    STATIC_REQUIRE(std::is_same_v<simd_fragments<>::program<gouraud_shading, S>,
+                                  detail::batched_colour_program<gouraud_shading, S, batch_f>>);
+    STATIC_REQUIRE(std::is_same_v<simd_fragments<>::program<flat_shading<>, S>,
+                                  detail::batched_colour_program<flat_shading<>, S, batch_f>>);
+    STATIC_REQUIRE(std::is_same_v<simd_fragments<>::program<flat_shading<flat_normal::face_normal>, S>,
+                                  interpolator_program<flat_shading<flat_normal::face_normal>, S>>);
     using SD = shader_for_t<rgb_d, std::tuple<ambient_light<rgb_d>>, blinn_phong, infinite_viewer, exact_math>;
     STATIC_REQUIRE(std::is_same_v<simd_fragments<>::program<phong_shading, SD>, interpolator_program<phong_shading, SD>>);
     STATIC_REQUIRE(simd_fragments<>::lanes == batch_f::size());
@@ -271,7 +278,7 @@ struct walk_setup {
 
 /// Draws `first` with depth_less (setting the depth buffer up), then `second` with Depth and
 /// another material, both with Fragments.
-template <class Depth, class Fragments, class ScreenInterp = perspective_correct>
+template <class Depth, class Fragments, class ScreenInterp = perspective_correct, class Interp = phong_shading>
 frame render_walk(const mesh& first, const mesh& second, const walk_setup& s) {
     const all_lights lights = every_light_kind();
     frame f{image<C>(walk_width, walk_height, C{{0.25f, 0.5f, 0.75f}}), image<float>(walk_width, walk_height, s.clear_depth)};
@@ -282,14 +289,14 @@ frame render_walk(const mesh& first, const mesh& second, const walk_setup& s) {
                      glm::rotate(glm::mat4(1), 0.6f, glm::vec3(0.3f, 1.0f, 0.1f));
         projection = glm::perspective(glm::radians(60.0f), 2.0f, 0.5f, 10.0f);
     }
-    renderer<C, phong_shading, blinn_phong, all_lights, clamp_overflow, infinite_viewer, exact_math, ScreenInterp,
+    renderer<C, Interp, blinn_phong, all_lights, clamp_overflow, infinite_viewer, exact_math, ScreenInterp,
              depth_less, sequential_execution, Fragments>
         setup(lights);
     setup.options().view = s.view;
     setup.options().rule = s.rule;
     setup.draw(target, first, material<C>(C::gray_level(0.2f), C{{0.7f, 0.5f, 0.3f}}, C::gray_level(0.6f), 24.0f),
                model_view, projection);
-    renderer<C, phong_shading, blinn_phong, all_lights, clamp_overflow, infinite_viewer, exact_math, ScreenInterp,
+    renderer<C, Interp, blinn_phong, all_lights, clamp_overflow, infinite_viewer, exact_math, ScreenInterp,
              Depth, sequential_execution, Fragments>
         r(lights);
     r.options().view = s.view;
@@ -299,17 +306,29 @@ frame render_walk(const mesh& first, const mesh& second, const walk_setup& s) {
     return f;
 }
 
-/// scalar vs SIMD (native batch, 8 and 16 fixed lanes) for one depth test and setup; returns
-/// the reference frame.
+/// scalar vs SIMD (native batch; for Phong also 8 and 16 fixed lanes) for one depth test,
+/// setup and interpolator; returns the reference frame.
+template <class Depth, class ScreenInterp, class Interp>
+frame compare_walk_of(const mesh& first, const mesh& second, const walk_setup& s) {
+    INFO((std::is_same_v<Interp, phong_shading> ? "Phong" : std::is_same_v<Interp, gouraud_shading> ? "Gouraud" : "flat"));
+    const frame reference = render_walk<Depth, scalar_fragments, ScreenInterp, Interp>(first, second, s);
+    CHECK(same_bits(reference, render_walk<Depth, simd_fragments<>, ScreenInterp, Interp>(first, second, s)));
+    if constexpr (std::is_same_v<Interp, phong_shading>) { // the fixed batches once (compile time)
+        CHECK(same_bits(reference, render_walk<Depth, simd_fragments<stdx::fixed_size_simd<float, 8>>, ScreenInterp,
+                                               Interp>(first, second, s)));
+        CHECK(same_bits(reference, render_walk<Depth, simd_fragments<stdx::fixed_size_simd<float, 16>>, ScreenInterp,
+                                               Interp>(first, second, s)));
+    }
+    return reference;
+}
+
+/// compare_walk_of for the three walked programs: Phong (queued fragments), Gouraud and flat
+/// (colour varyings); returns Phong's reference frame.
 template <class Depth, class ScreenInterp = perspective_correct>
 frame compare_walk(const mesh& first, const mesh& second, const walk_setup& s) {
-    const frame reference = render_walk<Depth, scalar_fragments, ScreenInterp>(first, second, s);
-    CHECK(same_bits(reference, render_walk<Depth, simd_fragments<>, ScreenInterp>(first, second, s)));
-    CHECK(same_bits(reference,
-                    render_walk<Depth, simd_fragments<stdx::fixed_size_simd<float, 8>>, ScreenInterp>(first, second, s)));
-    CHECK(same_bits(reference, render_walk<Depth, simd_fragments<stdx::fixed_size_simd<float, 16>>, ScreenInterp>(
-                                   first, second, s)));
-    return reference;
+    compare_walk_of<Depth, ScreenInterp, gouraud_shading>(first, second, s);
+    compare_walk_of<Depth, ScreenInterp, flat_shading<>>(first, second, s);
+    return compare_walk_of<Depth, ScreenInterp, phong_shading>(first, second, s);
 }
 
 /// Pixels whose colour differs between two frames.
@@ -439,5 +458,20 @@ TEST_CASE("the fragment queue shades more than a batch in push order", "[simd_ra
         const float angle = 0.1f * float(last_of[p]);
         const float n_dot_l = std::cos(angle); // the normal is unit up to rounding
         CHECK(pixel[p].c[0] == Approx(0.25f + 0.5f * (n_dot_l > 0 ? n_dot_l : 0.0f)).margin(1e-5));
+    }
+}
+
+TEST_CASE("SIMD batches of an odd lane count (5) equal the scalar path: Phong, Gouraud, flat", "[simd_raster]") {
+    using five = simd_fragments<stdx::fixed_size_simd<float, 5>>;
+    const std::vector<mesh> meshes = {uv_sphere(1.f, 10, 16), triangle_soup(5, 80)};
+    for (const mesh& m : meshes) {
+        const auto lights = every_light_kind();
+        const frame phong = render<phong_shading, scalar_fragments>(lights, m, true, cull_mode::back);
+        REQUIRE(changed_pixels(phong) > 500);
+        CHECK(same_bits(phong, render<phong_shading, five>(lights, m, true, cull_mode::back)));
+        CHECK(same_bits(render<gouraud_shading, scalar_fragments>(lights, m, true, cull_mode::none),
+                        render<gouraud_shading, five>(lights, m, true, cull_mode::none)));
+        CHECK(same_bits(render<flat_shading<>, scalar_fragments>(lights, m, false, cull_mode::back),
+                        render<flat_shading<>, five>(lights, m, false, cull_mode::back)));
     }
 }

@@ -50,10 +50,11 @@ struct batched_vertex_lighting {
 /// batch_vec3<B>, stored in queue order. Lanes compute the IEEE operations of the scalar path,
 /// so without FMA contraction (-ffp-contract=off, or an ISA without FMA) images are
 /// bit-identical to scalar_fragments; with contraction each shaded value may differ by a few
-/// ulp (tests/simd_raster_test.cpp). Flat and Gouraud fragments, which do no per-pixel
-/// shading, and other interpolators use the scalar program; but interpolators that light
-/// their vertices (Gouraud, flat at a provoking vertex) get their vertex stage lit B::size()
-/// vertices per shader call (`vertex_lighting`, same bit-identity rule). B: any
+/// ulp (tests/simd_raster_test.cpp). Interpolators whose varying is a float colour (Gouraud,
+/// flat at a provoking vertex) walk their pixels B::size() columns at a time the same way
+/// (coverage, depth, weights and the colour interpolation in lanes; detail/raster_simd.hpp)
+/// and light their vertices B::size() per shader call (`vertex_lighting`; interpolators with
+/// lights_vertices_v), same bit-identity rule; other interpolators use the scalar program. B: any
 /// std::experimental::simd<float, Abi>; the default native_simd<float> has 4 lanes with
 /// SSE2, 8 with AVX2, 16 with AVX-512 (-march=native).
 template <class B = batch_f>

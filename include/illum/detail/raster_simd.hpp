@@ -1,10 +1,11 @@
-// Internals of simd_raster.hpp: the fragment queue that shades Phong fragments a SIMD batch at a time, the raster program carrying it, and its triangle fill.
+// Internals of simd_raster.hpp: the SIMD span walker (covered, depth-passed pixels a batch of columns at a time, exactly as for_each_fragment finds them), the Phong fragment queue shaded a batch at a time, and the batched fills and raster programs of Phong and of colour-varying interpolators (Gouraud, flat).
 #pragma once
 
 #include <array>
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
+#include <experimental/simd>
 #include <type_traits>
 
 #include "../interpolate.hpp"
@@ -70,7 +71,7 @@ struct phong_fragment_queue {
         const std::size_t shaded_count = count < lanes ? count : lanes;
         for (std::size_t k = 0; k < components; ++k)
             for (std::size_t i = count; i < lanes; ++i) component[k][i] = component[k][count - 1];
-        const auto load = [&](std::size_t k) { return B(component[k], std::experimental::vector_aligned); };
+        const auto load = [&](std::size_t k) { return B(component[k], std::experimental::element_aligned); };
         const batch_vec3<B> p{load(0), load(1), load(2)};
         const batch_vec3<B> n{load(3), load(4), load(5)};
         using M = std::remove_cvref_t<decltype(shader.math())>;
@@ -83,7 +84,7 @@ struct phong_fragment_queue {
         constexpr std::size_t channels = colour_type::channels;
         alignas(alignment) float shaded[channels][lanes];
         for (std::size_t ch = 0; ch < channels; ++ch)
-            colour.c[ch].copy_to(shaded[ch], std::experimental::vector_aligned);
+            colour.c[ch].copy_to(shaded[ch], std::experimental::element_aligned);
         for (std::size_t i = 0; i < shaded_count; ++i) {
             colour_type c{};
             for (std::size_t ch = 0; ch < channels; ++ch) c.c[ch] = shaded[ch][i];
@@ -176,6 +177,86 @@ inline bool edges_fit_32(const triangle_walk& walk, const fixed_triangle& tri, i
     return true;
 }
 
+/// Whether walk_lanes takes this triangle: its edge values fit 32-bit lanes, and its bounding
+/// box spans at least a quarter of a batch of columns (narrower ones walk faster scalar).
+template <class B>
+bool lane_walk_applies(const triangle_walk& walk, const fixed_triangle& tri) noexcept {
+    return tri.column_end - tri.column_begin >= int(B::size() / 4) && edges_fit_32(walk, tri, int(B::size()));
+}
+
+/// Walks the rows of a snapped triangle B::size() columns at a time (preconditions:
+/// walks_in_lanes<Depth, Interp, B> and edges_fit_32(walk, tri, B::size())): per lane the exact
+/// integer edge values and fill rule of for_each_fragment, the same IEEE operations for
+/// b_i = float(e_i) / area, z, its clamp, the depth test and its write, and the weights. For
+/// every group of columns with a lane that passes, in row order and left to right, calls
+/// chunk(first pixel of the group, pass mask, weights). Depth is read and written only at
+/// columns of the row's span.
+template <class B, DepthTest Depth, Interpolation Interp, bool HasDepth, class Pixel, class Chunk>
+void walk_lanes(const raster_context& ctx, const triangle_walk& walk, const fixed_triangle& tri,
+                const render_target<Pixel>& target, const Chunk& chunk) {
+    namespace stdx = std::experimental;
+    using I = stdx::rebind_simd_t<std::int32_t, B>;
+    constexpr int lanes = int(B::size());
+    static_assert(int(I::size()) == lanes);
+
+    const I lane_index([](auto i) { return std::int32_t(i); });
+    const B lane_column([](auto i) { return float(i); });
+    I lane_step[3];
+    for (int k = 0; k < 3; ++k) lane_step[k] = lane_index * I(std::int32_t(walk.column_step[k]));
+    const std::int64_t chunk_step[3] = {walk.column_step[0] * lanes, walk.column_step[1] * lanes,
+                                        walk.column_step[2] * lanes};
+    const B area(walk.area);
+    const B bias[3] = {B(float(walk.bias[0])), B(float(walk.bias[1])), B(float(walk.bias[2]))};
+    const std::array<B, 3> inv_w{B(walk.inv_w[0]), B(walk.inv_w[1]), B(walk.inv_w[2])};
+    const B z0(walk.z[0]), z1(walk.z[1]), z2(walk.z[2]);
+    const B depth_min(ctx.depth_min), depth_max(ctx.depth_max);
+
+    for (int row = tri.row_begin; row < tri.row_end; ++row) {
+        int begin, end;
+        std::int64_t e[3];
+        if (!walk.row_span(tri, row, begin, end, e)) continue;
+        Pixel* colour_row = target.colour.row(row);
+        [[maybe_unused]] float* depth_row = nullptr;
+        if constexpr (HasDepth) depth_row = target.depth.row(row);
+        for (int column = begin; column < end;
+             column += lanes, e[0] += chunk_step[0], e[1] += chunk_step[1], e[2] += chunk_step[2]) {
+            const int n = end - column < lanes ? end - column : lanes; // lanes inside the span
+            // exact edge values as floats: float(e) >= bias <=> e >= bias (bias is 0 or 1, both
+            // exact, and the conversion is monotonic)
+            B f[3];
+            for (int k = 0; k < 3; ++k) f[k] = stdx::static_simd_cast<B>(I(std::int32_t(e[k])) + lane_step[k]);
+            auto covered = f[0] >= bias[0] && f[1] >= bias[1] && f[2] >= bias[2];
+            if (n < lanes) covered = covered && lane_column < B(float(n));
+            if (stdx::none_of(covered)) continue;
+            // lanes not covered get e_i = area (b_i = 1): finite, positive weight sums
+            std::array<B, 3> b;
+            for (int k = 0; k < 3; ++k) {
+                where(!covered, f[k]) = area;
+                b[k] = f[k] / area;
+            }
+            auto pass = covered;
+            if constexpr (HasDepth) {
+                const B z = b[0] * z0 + b[1] * z1 + b[2] * z2;
+                B clamped = z;
+                where(z > depth_max, clamped) = depth_max;
+                where(z < depth_min, clamped) = depth_min;
+                float* depth = depth_row + column;
+                const B stored = n == lanes ? B(depth, stdx::element_aligned)
+                                            : B([&](auto i) { return int(i) < n ? depth[int(i)] : 0.0f; });
+                pass = pass && depth_lanes<Depth>::pass(clamped, stored);
+                if (stdx::none_of(pass)) continue;
+                if (n == lanes) {
+                    where(pass, clamped).copy_to(depth, stdx::element_aligned);
+                } else {
+                    for (int i = 0; i < n; ++i)
+                        if (pass[i]) depth[i] = clamped[i];
+                }
+            }
+            chunk(colour_row + column, pass, Interp::weights(b, inv_w));
+        }
+    }
+}
+
 /// The fill of batched_phong_program: raster.hpp's for_each_fragment (the same coverage,
 /// depth test and interpolation as fill_triangle), each fragment queued instead of shaded.
 /// When walks_in_lanes and edges_fit_32 allow (and the bounding box spans at least a quarter
@@ -191,115 +272,44 @@ struct phong_batch_fill {
     static void fill(const Program& program, const typename Program::triangle_state&, const raster_context& ctx,
                      const fixed_triangle& tri, const window_vertex* win, const typename Program::varying* const* vars,
                      const render_target<typename Program::colour_type>& target, const Overflow& overflow) {
+        namespace stdx = std::experimental;
         using V = typename Program::varying;
+        using Pixel = typename Program::colour_type;
         using queue_type = std::remove_cvref_t<decltype(program.queue)>;
         using B = typename queue_type::batch;
+        constexpr std::size_t lanes = B::size(), components = queue_type::components;
         auto& queue = program.queue;
-        const triangle_walk walk = make_triangle_walk(ctx, tri, win);
         if constexpr (walks_in_lanes<Depth, Interp, B>) {
-            // bounding boxes narrower than a quarter batch: the scalar walk is cheaper
-            if (tri.column_end - tri.column_begin >= int(B::size() / 4) && edges_fit_32(walk, tri, int(B::size()))) {
-                walk_spans<Depth, Interp, HasDepth>(program, ctx, walk, tri, vars, target, overflow);
+            const triangle_walk walk = make_triangle_walk(ctx, tri, win);
+            if (lane_walk_applies<B>(walk, tri)) {
+                // the six varying components of the corners, as queue_type numbers them
+                B corner[3][components];
+                for (int j = 0; j < 3; ++j) {
+                    const V& v = *vars[tri.slot[j]];
+                    const float c[components] = {v.position.x, v.position.y, v.position.z,
+                                                 v.normal.x,   v.normal.y,   v.normal.z};
+                    for (std::size_t k = 0; k < components; ++k) corner[j][k] = B(c[k]);
+                }
+                walk_lanes<B, Depth, Interp, HasDepth>(
+                    ctx, walk, tri, target,
+                    [&](Pixel* pixel, const typename B::mask_type& pass, const std::array<B, 3>& w) {
+                        alignas(queue_type::alignment) float lane_value[components][lanes];
+                        for (std::size_t k = 0; k < components; ++k)
+                            (corner[0][k] * w[0] + corner[1][k] * w[1] + corner[2][k] * w[2])
+                                .copy_to(lane_value[k], stdx::element_aligned);
+                        bool keep[lanes];
+                        pass.copy_to(keep, stdx::element_aligned);
+                        queue.append(pixel, lane_value, keep, std::size_t(stdx::find_first_set(pass)),
+                                     std::size_t(stdx::find_last_set(pass)));
+                        if (queue.count >= queue.lanes) queue.shade_batch(*program.shader, overflow);
+                    });
                 return;
             }
         }
-        for_each_fragment<Depth, Interp, HasDepth>(ctx, tri, win, vars, target,
-                                                   [&](typename Program::colour_type* pixel, const V& varying) {
-                                                       queue.push(pixel, varying);
-                                                       if (queue.count == queue.lanes)
-                                                           queue.shade_batch(*program.shader, overflow);
-                                                   });
-    }
-
-    /// The SIMD span walk (preconditions: walks_in_lanes, edges_fit_32).
-    template <class Depth, class Interp, bool HasDepth, class Program, class Overflow>
-    static void walk_spans(const Program& program, const raster_context& ctx, const triangle_walk& walk,
-                           const fixed_triangle& tri, const typename Program::varying* const* vars,
-                           const render_target<typename Program::colour_type>& target, const Overflow& overflow) {
-        namespace stdx = std::experimental;
-        using queue_type = std::remove_cvref_t<decltype(program.queue)>;
-        using B = typename queue_type::batch;
-        using I = stdx::rebind_simd_t<std::int32_t, B>;
-        using Pixel = typename Program::colour_type;
-        constexpr int lanes = int(B::size());
-        static_assert(int(I::size()) == lanes);
-        auto& queue = program.queue;
-
-        const I lane_index([](auto i) { return std::int32_t(i); });
-        const B lane_column([](auto i) { return float(i); });
-        I lane_step[3];
-        for (int k = 0; k < 3; ++k) lane_step[k] = lane_index * I(std::int32_t(walk.column_step[k]));
-        const std::int64_t chunk_step[3] = {walk.column_step[0] * lanes, walk.column_step[1] * lanes,
-                                            walk.column_step[2] * lanes};
-        const B area(walk.area);
-        const B bias[3] = {B(float(walk.bias[0])), B(float(walk.bias[1])), B(float(walk.bias[2]))};
-        const std::array<B, 3> inv_w{B(walk.inv_w[0]), B(walk.inv_w[1]), B(walk.inv_w[2])};
-        const B z0(walk.z[0]), z1(walk.z[1]), z2(walk.z[2]);
-        const B depth_min(ctx.depth_min), depth_max(ctx.depth_max);
-        // the six varying components of the corners, as queue_type numbers them
-        B corner[3][queue_type::components];
-        for (int j = 0; j < 3; ++j) {
-            const auto& v = *vars[tri.slot[j]];
-            const float c[queue_type::components] = {v.position.x, v.position.y, v.position.z,
-                                                     v.normal.x,   v.normal.y,   v.normal.z};
-            for (std::size_t k = 0; k < queue_type::components; ++k) corner[j][k] = B(c[k]);
-        }
-        alignas(queue_type::alignment) float lane_value[queue_type::components][lanes];
-
-        for (int row = tri.row_begin; row < tri.row_end; ++row) {
-            int begin, end;
-            std::int64_t e[3];
-            if (!walk.row_span(tri, row, begin, end, e)) continue;
-            Pixel* colour_row = target.colour.row(row);
-            [[maybe_unused]] float* depth_row = nullptr;
-            if constexpr (HasDepth) depth_row = target.depth.row(row);
-            for (int column = begin; column < end;
-                 column += lanes, e[0] += chunk_step[0], e[1] += chunk_step[1], e[2] += chunk_step[2]) {
-                const int n = end - column < lanes ? end - column : lanes; // lanes inside the span
-                // exact edge values as floats: float(e) >= bias <=> e >= bias (bias is 0 or
-                // 1, both exact, and the conversion is monotonic)
-                B f[3];
-                for (int k = 0; k < 3; ++k)
-                    f[k] = stdx::static_simd_cast<B>(I(std::int32_t(e[k])) + lane_step[k]);
-                auto covered = f[0] >= bias[0] && f[1] >= bias[1] && f[2] >= bias[2];
-                if (n < lanes) covered = covered && lane_column < B(float(n));
-                if (stdx::none_of(covered)) continue;
-                // lanes not covered get e_i = area (b_i = 1): finite, positive weight sums
-                std::array<B, 3> b;
-                for (int k = 0; k < 3; ++k) {
-                    where(!covered, f[k]) = area;
-                    b[k] = f[k] / area;
-                }
-                auto pass = covered;
-                if constexpr (HasDepth) {
-                    B z = b[0] * z0 + b[1] * z1 + b[2] * z2;
-                    B clamped = z;
-                    where(z > depth_max, clamped) = depth_max;
-                    where(z < depth_min, clamped) = depth_min;
-                    float* depth = depth_row + column;
-                    const B stored = n == lanes ? B(depth, stdx::element_aligned)
-                                                : B([&](auto i) { return int(i) < n ? depth[int(i)] : 0.0f; });
-                    pass = pass && depth_lanes<Depth>::pass(clamped, stored);
-                    if (stdx::none_of(pass)) continue;
-                    if (n == lanes) {
-                        where(pass, clamped).copy_to(depth, stdx::element_aligned);
-                    } else {
-                        for (int i = 0; i < n; ++i)
-                            if (pass[i]) depth[i] = clamped[i];
-                    }
-                }
-                const std::array<B, 3> w = Interp::weights(b, inv_w);
-                for (std::size_t k = 0; k < queue_type::components; ++k) {
-                    const B value = corner[0][k] * w[0] + corner[1][k] * w[1] + corner[2][k] * w[2];
-                    value.copy_to(lane_value[k], stdx::vector_aligned);
-                }
-                bool keep[lanes];
-                pass.copy_to(keep, stdx::element_aligned);
-                queue.append(colour_row + column, lane_value, keep, std::size_t(stdx::find_first_set(pass)),
-                             std::size_t(stdx::find_last_set(pass)));
-                if (queue.count >= queue.lanes) queue.shade_batch(*program.shader, overflow);
-            }
-        }
+        for_each_fragment<Depth, Interp, HasDepth>(ctx, tri, win, vars, target, [&](Pixel* pixel, const V& varying) {
+            queue.push(pixel, varying);
+            if (queue.count == queue.lanes) queue.shade_batch(*program.shader, overflow);
+        });
     }
 };
 
@@ -318,12 +328,77 @@ struct batched_phong_program : interpolator_program<phong_shading, Shader> {
     }
 };
 
-/// The raster program simd_fragments<B> gives interpolator I: batched for phong_shading with
-/// a float shader (B's element type), interpolator_program otherwise (flat and Gouraud
-/// fragments do no per-pixel shading, user interpolators have no batch form).
+/// The fill of batched_colour_program: programs whose varying is a float colour (Gouraud's
+/// lit vertex colours; flat's, of which fragment() keeps the provoking one). With walk_lanes
+/// where it applies, the varying v0 * w0 + v1 * w1 + v2 * w2 is interpolated channel by channel
+/// in lanes (basic_color's operations, in its order), and each passing lane stores
+/// overflow.map(program.fragment(state, its colour)); elsewhere for_each_fragment through
+/// fill_triangle. Either way the pixels get exactly fill_triangle's values.
+struct colour_batch_fill {
+    template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Overflow>
+    static void fill(const Program& program, const typename Program::triangle_state& state,
+                     const raster_context& ctx, const fixed_triangle& tri, const window_vertex* win,
+                     const typename Program::varying* const* vars,
+                     const render_target<typename Program::colour_type>& target, const Overflow& overflow) {
+        namespace stdx = std::experimental;
+        using B = typename Program::batch;
+        using V = typename Program::varying;
+        using Pixel = typename Program::colour_type;
+        constexpr std::size_t lanes = B::size(), channels = V::channels;
+        if constexpr (walks_in_lanes<Depth, Interp, B>) {
+            const triangle_walk walk = make_triangle_walk(ctx, tri, win);
+            if (lane_walk_applies<B>(walk, tri)) {
+                B corner[3][channels];
+                for (int j = 0; j < 3; ++j)
+                    for (std::size_t ch = 0; ch < channels; ++ch) corner[j][ch] = B(vars[tri.slot[j]]->c[ch]);
+                walk_lanes<B, Depth, Interp, HasDepth>(
+                    ctx, walk, tri, target,
+                    [&](Pixel* pixel, const typename B::mask_type& pass, const std::array<B, 3>& w) {
+                        // element_aligned: rows of a B of e.g. 5 lanes are not vector aligned
+                        float value[channels][lanes];
+                        for (std::size_t ch = 0; ch < channels; ++ch)
+                            (corner[0][ch] * w[0] + corner[1][ch] * w[1] + corner[2][ch] * w[2])
+                                .copy_to(value[ch], stdx::element_aligned);
+                        for (std::size_t i = 0; i < lanes; ++i) {
+                            if (!pass[i]) continue;
+                            V v;
+                            for (std::size_t ch = 0; ch < channels; ++ch) v.c[ch] = value[ch][i];
+                            pixel[i] = overflow.map(program.fragment(state, v));
+                        }
+                    });
+                return;
+            }
+        }
+        fill_triangle<Depth, Interp, HasDepth>(program, state, ctx, tri, win, vars, target, overflow);
+    }
+};
+
+/// interpolator_program for interpolators whose varying is the float shader's colour
+/// (Gouraud, flat at a provoking vertex), filled by colour_batch_fill with batch B.
+template <class I, class Shader, class B>
+struct batched_colour_program : interpolator_program<I, Shader> {
+    using batched_fill = colour_batch_fill;
+    using batch = B;
+};
+
+template <class V>
+struct is_float_colour : std::false_type {};
+template <std::size_t N, alpha_channel A>
+struct is_float_colour<basic_color<float, N, A>> : std::true_type {};
+
+/// The raster program simd_fragments<B> gives interpolator I: batched_phong_program for
+/// phong_shading with a float shader (B's element type: fragments queued and shaded in
+/// batches); batched_colour_program for interpolators whose varying is a float colour
+/// (Gouraud, flat at a provoking vertex, user interpolators of that kind: the pixel walk in
+/// batches); interpolator_program otherwise.
 template <class I, class Shader, class B>
 struct batched_program_for {
     using type = interpolator_program<I, Shader>;
+};
+template <class I, class Shader, class B>
+    requires is_float_colour<interpolator_varying_t<I, Shader>>::value && std::is_same_v<element_t<B>, float>
+struct batched_program_for<I, Shader, B> {
+    using type = batched_colour_program<I, Shader, B>;
 };
 template <class Shader, class B>
     requires std::is_same_v<typename Shader::value_type, element_t<B>> && std::is_same_v<element_t<B>, float>
