@@ -177,11 +177,11 @@ inline bool edges_fit_32(const triangle_walk& walk, const fixed_triangle& tri, i
     return true;
 }
 
-/// Whether walk_lanes takes this triangle: its edge values fit 32-bit lanes, and its bounding
-/// box spans at least a quarter of a batch of columns (narrower ones walk faster scalar).
+/// Whether walk_lanes takes this triangle: its bounding box spans at least `min_columns`
+/// columns (narrower ones walk faster scalar) and its edge values fit 32-bit lanes.
 template <class B>
-bool lane_walk_applies(const triangle_walk& walk, const fixed_triangle& tri) noexcept {
-    return tri.column_end - tri.column_begin >= int(B::size() / 4) && edges_fit_32(walk, tri, int(B::size()));
+bool lane_walk_applies(const triangle_walk& walk, const fixed_triangle& tri, int min_columns) noexcept {
+    return tri.column_end - tri.column_begin >= min_columns && edges_fit_32(walk, tri, int(B::size()));
 }
 
 /// Walks the rows of a snapped triangle B::size() columns at a time (preconditions:
@@ -281,7 +281,8 @@ struct phong_batch_fill {
         auto& queue = program.queue;
         if constexpr (walks_in_lanes<Depth, Interp, B>) {
             const triangle_walk walk = make_triangle_walk(ctx, tri, win);
-            if (lane_walk_applies<B>(walk, tri)) {
+            // a quarter of a batch: Phong fragments cost their shading, the walk is cheap
+            if (lane_walk_applies<B>(walk, tri, int(lanes / 4))) {
                 // the six varying components of the corners, as queue_type numbers them
                 B corner[3][components];
                 for (int j = 0; j < 3; ++j) {
@@ -347,7 +348,9 @@ struct colour_batch_fill {
         constexpr std::size_t lanes = B::size(), channels = V::channels;
         if constexpr (walks_in_lanes<Depth, Interp, B>) {
             const triangle_walk walk = make_triangle_walk(ctx, tri, win);
-            if (lane_walk_applies<B>(walk, tri)) {
+            // a whole batch of columns: a colour fragment is cheap, so the lanes pay only on wide
+            // triangles (measured: with a quarter batch the 200k-triangle sphere was 13 % slower)
+            if (lane_walk_applies<B>(walk, tri, int(lanes))) {
                 B corner[3][channels];
                 for (int j = 0; j < 3; ++j)
                     for (std::size_t ch = 0; ch < channels; ++ch) corner[j][ch] = B(vars[tri.slot[j]]->c[ch]);
