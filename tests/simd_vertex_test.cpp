@@ -7,6 +7,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "simd_test_lights.hpp"
+
 #include <cstring>
 #include <random>
 #include <tuple>
@@ -20,14 +22,8 @@ namespace stdx = std::experimental;
 namespace {
 
 using C = rgb_f;
-using all_lights = std::tuple<ambient_light<C>, directional_light<C>, point_light<C>, spot_light<C>>;
-
-all_lights every_light_kind() {
-    return {ambient_light<C>{C::gray_level(0.1f)}, directional_light<C>{{1, 1, 2}, C{{0.5f, 0.4f, 0.3f}}},
-            point_light<C>{{1, 2, 0}, C{{0.4f, 0.5f, 0.6f}}, attenuation{1, 0.1f, 0.02f}},
-            spot_light<C>{{0, 0, 1}, {0, 0, -1}, 25.0f, 8.0f, C::gray_level(0.05f), C{{0.9f, 0.8f, 0.2f}},
-                          C{{0.9f, 0.8f, 0.2f}}, attenuation{1, 0, 0.05f}}};
-}
+using illum_test::all_lights;
+using illum_test::every_light_kind;
 
 const material<C> test_material() { return {C::gray_level(0.2f), C{{0.7f, 0.5f, 0.3f}}, C::gray_level(0.6f), 24.0f}; }
 

@@ -515,7 +515,7 @@ struct direct_triangle {
     bool front = true;
 };
 
-/// What classify_triangle needs of one vertex, computed once per vertex (the tiled driver
+/// What the classification of a triangle needs of one vertex, computed once per vertex (the tiled driver
 /// computes it once for all the triangles sharing the vertex): finiteness, the outcode, whether
 /// the vertex can be drawn without clipping (between near and far, w >= min_clip_w, inside
 /// the guard band) and, when it can, its window position and snapped corner.
@@ -526,7 +526,7 @@ struct prepared_vertex {
     bool finite, drawable;
 };
 
-/// classify_triangle's per-vertex part for clip-space position p.
+/// The classification's per-vertex part for clip-space position p.
 inline prepared_vertex prepare_vertex(const raster_context& ctx, const glm::vec4& p) noexcept {
     prepared_vertex v{};
     v.finite = finite4(p);
@@ -544,8 +544,12 @@ inline prepared_vertex prepare_vertex(const raster_context& ctx, const glm::vec4
     return v;
 }
 
-/// classify_triangle from its prepared corners (any scissor of the same draw: the prepared
-/// data depends only on the viewport transform, the guard band and subpixel_bits).
+/// Classifies a triangle from its prepared corners: rejects it when it certainly writes nothing
+/// (a non-finite corner, all corners outside one view-volume plane; unclipped: zero snapped
+/// area, no pixel centre in the scissor, or culled), sends it to the clipper when a corner is
+/// beyond the near/far planes, below w = min_clip_w or outside the guard band, and otherwise
+/// fills `out` (window corners, snapped triangle, facing). Valid for any scissor of the same
+/// draw: the prepared data depends only on the viewport transform, guard band and subpixel_bits.
 inline triangle_path classify_prepared(const raster_context& ctx, const prepared_vertex* const v[3],
                                        direct_triangle& out) noexcept {
     if (!v[0]->finite || !v[1]->finite || !v[2]->finite) return triangle_path::rejected;
@@ -560,39 +564,9 @@ inline triangle_path classify_prepared(const raster_context& ctx, const prepared
     return triangle_path::direct;
 }
 
-/// Rejects a triangle that certainly writes nothing (a non-finite corner, all corners outside
-/// one view-volume plane; unclipped: zero snapped area or culled), sends it to the clipper
-/// when a corner is beyond the near/far planes, below w = min_clip_w or outside the guard band,
-/// and otherwise transforms, snaps and classifies it into `out`.
-inline triangle_path classify_triangle(const raster_context& ctx, const glm::vec4* const pos[3],
-                                       direct_triangle& out) noexcept {
-    const prepared_vertex v[3] = {prepare_vertex(ctx, *pos[0]), prepare_vertex(ctx, *pos[1]),
-                                  prepare_vertex(ctx, *pos[2])};
-    const prepared_vertex* const corners[3] = {&v[0], &v[1], &v[2]};
-    return classify_prepared(ctx, corners, out);
-}
-
-/// The whole pipeline for one triangle: reject, clip if needed, transform, snap, cull,
-/// setup once, fill each piece.
-template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Overflow>
-void raster_classified(const Program& program, const raster_context& ctx,
-                       const clip_vertex<typename Program::varying>& a, const clip_vertex<typename Program::varying>& b,
-                       const clip_vertex<typename Program::varying>& c, int provoking_slot,
-                       const render_target<typename Program::colour_type>& target, const Overflow& overflow,
-                       triangle_path path, const direct_triangle& direct);
-
-template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Overflow>
-void raster_one(const Program& program, const raster_context& ctx, const clip_vertex<typename Program::varying>& a,
-                const clip_vertex<typename Program::varying>& b, const clip_vertex<typename Program::varying>& c,
-                int provoking_slot, const render_target<typename Program::colour_type>& target,
-                const Overflow& overflow) {
-    const glm::vec4* const pos[3] = {&a.position, &b.position, &c.position};
-    direct_triangle direct;
-    const triangle_path path = classify_triangle(ctx, pos, direct);
-    raster_classified<Depth, Interp, HasDepth>(program, ctx, a, b, c, provoking_slot, target, overflow, path, direct);
-}
-
-/// raster_one with the corners' prepare_vertex results given (the tiled driver's).
+/// The whole pipeline for one triangle whose corners' prepare_vertex results are given (the
+/// tiled driver computes them once per vertex): reject, clip if needed, snap, cull, setup
+/// once, fill each piece.
 template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Overflow>
 void raster_prepared(const Program& program, const raster_context& ctx,
                      const clip_vertex<typename Program::varying>& a, const clip_vertex<typename Program::varying>& b,
@@ -601,17 +575,6 @@ void raster_prepared(const Program& program, const raster_context& ctx,
                      const Overflow& overflow) {
     direct_triangle direct;
     const triangle_path path = classify_prepared(ctx, prepared, direct);
-    raster_classified<Depth, Interp, HasDepth>(program, ctx, a, b, c, provoking_slot, target, overflow, path, direct);
-}
-
-/// raster_one after classification: nothing (rejected), setup + fill (direct), or the
-/// clipping path.
-template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Overflow>
-void raster_classified(const Program& program, const raster_context& ctx,
-                       const clip_vertex<typename Program::varying>& a, const clip_vertex<typename Program::varying>& b,
-                       const clip_vertex<typename Program::varying>& c, int provoking_slot,
-                       const render_target<typename Program::colour_type>& target, const Overflow& overflow,
-                       triangle_path path, const direct_triangle& direct) {
     using V = typename Program::varying;
     const glm::vec4* const pos[3] = {&a.position, &b.position, &c.position};
     const V* original[3] = {&a.varying, &b.varying, &c.varying};
@@ -695,6 +658,18 @@ void raster_classified(const Program& program, const raster_context& ctx,
         fill_with_program<Depth, Interp, HasDepth>(program, state, ctx, pieces[i], corners, piece_vars, target,
                                                    overflow);
     }
+}
+
+/// The whole pipeline for one triangle (raster_prepared on its three corners).
+template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Overflow>
+void raster_one(const Program& program, const raster_context& ctx, const clip_vertex<typename Program::varying>& a,
+                const clip_vertex<typename Program::varying>& b, const clip_vertex<typename Program::varying>& c,
+                int provoking_slot, const render_target<typename Program::colour_type>& target,
+                const Overflow& overflow) {
+    const prepared_vertex v[3] = {prepare_vertex(ctx, a.position), prepare_vertex(ctx, b.position),
+                                  prepare_vertex(ctx, c.position)};
+    const prepared_vertex* const corners[3] = {&v[0], &v[1], &v[2]};
+    raster_prepared<Depth, Interp, HasDepth>(program, ctx, a, b, c, corners, provoking_slot, target, overflow);
 }
 
 } // namespace detail
