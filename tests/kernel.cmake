@@ -1,5 +1,11 @@
 # Kernel area: fast math policies and the SIMD batch scalar.
 illum_add_test(fast_math_test)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # fast_pow_math's polynomial steps are fused multiply-adds where the target has FMA
+  # (detail::poly_step): the error bounds are checked on both builds.
+  illum_add_test(fast_math_native_test fast_math_test.cpp)
+  target_compile_options(fast_math_native_test PRIVATE -march=native)
+endif()
 
 # The batch and the scalar path must run the same IEEE operations lane by lane, so the
 # comparison is made without FMA contraction (which the compiler may apply differently to the

@@ -55,6 +55,21 @@ struct ieee_layout {
     static constexpr E max_exponent = E(std::numeric_limits<E>::max_exponent - 1); // 127 / 1023
 };
 
+/// a * b + c for the polynomial steps of fast_pow_math: one fused multiply-add (a single
+/// rounding) where the target has FMA instructions (__FMA__ defined, e.g. -march=native on
+/// this project's machine), else a multiply and an add. Scalars and SIMD batches make the
+/// same choice in one translation unit, so their results stay bit-identical; the error bound
+/// of fast_pow_math holds either way (tests/fast_math_test.cpp runs in both builds).
+template <class S>
+S poly_step(const S& a, const S& b, const S& c) noexcept {
+#if defined(__FMA__)
+    using std::fma;
+    return fma(a, b, c);
+#else
+    return a * b + c;
+#endif
+}
+
 } // namespace detail
 
 /// pow via exp2(n log2 x) with polynomials, rsqrt exact (1 / sqrt).
@@ -94,12 +109,12 @@ struct fast_pow_math {
         const S k = shifted - S(layout::round_magic);
         const U k_bits = A::to_bits(shifted) - A::to_bits(S(layout::round_magic)); // k modulo 2^width
         const S f = y - k;
-        const S r = S(E(0.0013333539245650172));
-        const S two_pow_f =
-            S(E(1)) +
-            f * (S(E(0.6931471228599548)) +
-                 f * (S(E(0.24022351205348969)) +
-                      f * (S(E(0.05550500378012657)) + f * (S(E(0.009666245430707932)) + f * r))));
+        const S r = S(E(0.0013333539245650172)); // R's leading coefficient
+        using detail::poly_step;
+        S two_pow_f = r; // Horner: 1 + f (c1 + f (c2 + f (c3 + f (c4 + f r))))
+        for (const E c : {E(0.009666245430707932), E(0.05550500378012657), E(0.24022351205348969),
+                          E(0.6931471228599548), E(1)})
+            two_pow_f = poly_step(f, two_pow_f, S(c));
         const S two_pow_k = A::from_bits((k_bits + U(typename layout::bits(layout::bias))) << layout::mantissa_bits);
         const S value = two_pow_f * two_pow_k;
         // x = 0: 0^n = 0 for n > 0, 0^0 = 1
@@ -130,13 +145,12 @@ struct fast_pow_math {
         const S m = select(fold, mantissa * S(E(0.5)), mantissa); // [1/sqrt 2, sqrt 2]
         const S e = field - S(E(layout::bias)) + select(fold, S(E(1)), S(E(0))) - select(tiny, S(E(64)), S(E(0)));
         const S t = m - S(E(1)); // exact (Sterbenz)
-        const S q =
-            S(E(1.442696452140808)) +
-            t * (S(E(-0.7213636040687561)) +
-                 t * (S(E(0.48062676191329956)) +
-                      t * (S(E(-0.3593716323375702)) +
-                           t * (S(E(0.29569950699806213)) + t * (S(E(-0.26932021975517273)) + t * S(E(0.1716245859861374)))))));
-        return e + t * q;
+        using detail::poly_step;
+        S q = S(E(0.1716245859861374));
+        for (const E c : {E(-0.26932021975517273), E(0.29569950699806213), E(-0.3593716323375702),
+                          E(0.48062676191329956), E(-0.7213636040687561), E(1.442696452140808)})
+            q = poly_step(t, q, S(c));
+        return poly_step(t, q, e);
     }
 };
 

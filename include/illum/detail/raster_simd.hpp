@@ -5,8 +5,12 @@
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <experimental/simd>
 #include <type_traits>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 #include "../interpolate.hpp"
 #include "../raster.hpp"
@@ -62,6 +66,42 @@ struct phong_fragment_queue {
         count = n;
     }
 
+    /// Appends the lanes of `pass`, in lane order: component k of lane i is value[k][i], its
+    /// destination pixel + i (count < lanes). With AVX-512 and 16-lane native batches the kept
+    /// lanes are packed in registers (vcompressps / vpcompressq, register forms: their memory
+    /// forms are microcoded on some cores) and stored whole past `count` (the queue has room for
+    /// two batches); otherwise lane by lane through append().
+    void append_lanes(colour_type* pixel, const B (&value)[components], const typename B::mask_type& pass) noexcept {
+#if defined(__AVX512F__)
+        if constexpr (lanes == 16 && requires(const B& v, const typename B::mask_type& m) {
+                          static_cast<__m512>(v);
+                          static_cast<__mmask16>(std::experimental::__data(m));
+                      }) {
+            const __mmask16 keep = static_cast<__mmask16>(std::experimental::__data(pass));
+            const std::size_t n = count; // a local: the intrinsic stores may alias any member
+            for (std::size_t k = 0; k < components; ++k)
+                _mm512_storeu_ps(&component[k][n], _mm512_maskz_compress_ps(keep, static_cast<__m512>(value[k])));
+            constexpr long long step = sizeof(colour_type);
+            const __m512i base = _mm512_set1_epi64(static_cast<long long>(reinterpret_cast<std::uintptr_t>(pixel)));
+            const __m512i low = _mm512_add_epi64(base, _mm512_setr_epi64(0, step, 2 * step, 3 * step, 4 * step,
+                                                                         5 * step, 6 * step, 7 * step));
+            const __m512i high = _mm512_add_epi64(low, _mm512_set1_epi64(8 * step));
+            const auto keep_low = static_cast<__mmask8>(keep & 0xff), keep_high = static_cast<__mmask8>(keep >> 8);
+            _mm512_storeu_si512(&destination[n], _mm512_maskz_compress_epi64(keep_low, low));
+            const std::size_t after_low = n + std::size_t(__builtin_popcount(keep_low));
+            _mm512_storeu_si512(&destination[after_low], _mm512_maskz_compress_epi64(keep_high, high));
+            count = after_low + std::size_t(__builtin_popcount(keep_high));
+            return;
+        }
+#endif
+        alignas(alignment) float lane_value[components][lanes];
+        for (std::size_t k = 0; k < components; ++k) value[k].copy_to(lane_value[k], std::experimental::element_aligned);
+        bool keep[lanes];
+        pass.copy_to(keep, std::experimental::element_aligned);
+        append(pixel, lane_value, keep, std::size_t(std::experimental::find_first_set(pass)),
+               std::size_t(std::experimental::find_last_set(pass)));
+    }
+
     /// Shades the first min(count, lanes) fragments as one batch (the same shader template on
     /// batch_vec3<B>, the normal renormalised as phong_shading::fragment does), stores
     /// overflow.map(colour) of each in order and moves the rest to the front. Lanes past
@@ -90,9 +130,10 @@ struct phong_fragment_queue {
             for (std::size_t ch = 0; ch < channels; ++ch) c.c[ch] = shaded[ch][i];
             *destination[i] = overflow.map(c);
         }
-        for (std::size_t i = lanes; i < count; ++i) {
-            for (std::size_t k = 0; k < components; ++k) component[k][i - lanes] = component[k][i];
-            destination[i - lanes] = destination[i];
+        if (count > lanes) { // the second batch to the front, whole (fixed size: vector moves)
+            for (std::size_t k = 0; k < components; ++k)
+                std::memcpy(component[k], component[k] + lanes, lanes * sizeof(float));
+            std::memcpy(destination, destination + lanes, lanes * sizeof(colour_type*));
         }
         count -= shaded_count;
     }
@@ -226,7 +267,8 @@ void walk_lanes(const raster_context& ctx, const triangle_walk& walk, const fixe
             B f[3];
             for (int k = 0; k < 3; ++k) f[k] = stdx::static_simd_cast<B>(I(std::int32_t(e[k])) + lane_step[k]);
             auto covered = f[0] >= bias[0] && f[1] >= bias[1] && f[2] >= bias[2];
-            if (n < lanes) covered = covered && lane_column < B(float(n));
+            const auto inside = lane_column < B(float(n)); // columns of the span
+            if (n < lanes) covered = covered && inside;
             if (stdx::none_of(covered)) continue;
             // lanes not covered get e_i = area (b_i = 1): finite, positive weight sums
             std::array<B, 3> b;
@@ -241,16 +283,15 @@ void walk_lanes(const raster_context& ctx, const triangle_walk& walk, const fixe
                 where(z > depth_max, clamped) = depth_max;
                 where(z < depth_min, clamped) = depth_min;
                 float* depth = depth_row + column;
-                const B stored = n == lanes ? B(depth, stdx::element_aligned)
-                                            : B([&](auto i) { return int(i) < n ? depth[int(i)] : 0.0f; });
+                // masked load and store: lanes past the span neither read nor write memory
+                B stored(0.0f);
+                if (n == lanes)
+                    stored.copy_from(depth, stdx::element_aligned);
+                else
+                    where(inside, stored).copy_from(depth, stdx::element_aligned);
                 pass = pass && depth_lanes<Depth>::pass(clamped, stored);
                 if (stdx::none_of(pass)) continue;
-                if (n == lanes) {
-                    where(pass, clamped).copy_to(depth, stdx::element_aligned);
-                } else {
-                    for (int i = 0; i < n; ++i)
-                        if (pass[i]) depth[i] = clamped[i];
-                }
+                where(pass, clamped).copy_to(depth, stdx::element_aligned);
             }
             chunk(colour_row + column, pass, Interp::weights(b, inv_w));
         }
@@ -294,14 +335,10 @@ struct phong_batch_fill {
                 walk_lanes<B, Depth, Interp, HasDepth>(
                     ctx, walk, tri, target,
                     [&](Pixel* pixel, const typename B::mask_type& pass, const std::array<B, 3>& w) {
-                        alignas(queue_type::alignment) float lane_value[components][lanes];
+                        B value[components];
                         for (std::size_t k = 0; k < components; ++k)
-                            (corner[0][k] * w[0] + corner[1][k] * w[1] + corner[2][k] * w[2])
-                                .copy_to(lane_value[k], stdx::element_aligned);
-                        bool keep[lanes];
-                        pass.copy_to(keep, stdx::element_aligned);
-                        queue.append(pixel, lane_value, keep, std::size_t(stdx::find_first_set(pass)),
-                                     std::size_t(stdx::find_last_set(pass)));
+                            value[k] = corner[0][k] * w[0] + corner[1][k] * w[1] + corner[2][k] * w[2];
+                        queue.append_lanes(pixel, value, pass);
                         if (queue.count >= queue.lanes) queue.shade_batch(*program.shader, overflow);
                     });
                 return;
