@@ -70,6 +70,16 @@ S poly_step(const S& a, const S& b, const S& c) noexcept {
 #endif
 }
 
+/// c0 + x (c1 + x (c2 + ...)) by Horner's rule, one poly_step per coefficient after the last,
+/// unrolled at compile time (coefficients in ascending order of degree).
+template <class S, class E, class... Rest>
+S horner(const S& x, E c0, Rest... rest) noexcept {
+    if constexpr (sizeof...(Rest) == 0)
+        return S(c0);
+    else
+        return poly_step(x, horner(x, rest...), S(c0));
+}
+
 } // namespace detail
 
 /// pow via exp2(n log2 x) with polynomials, rsqrt exact (1 / sqrt).
@@ -109,12 +119,9 @@ struct fast_pow_math {
         const S k = shifted - S(layout::round_magic);
         const U k_bits = A::to_bits(shifted) - A::to_bits(S(layout::round_magic)); // k modulo 2^width
         const S f = y - k;
-        const S r = S(E(0.0013333539245650172)); // R's leading coefficient
-        using detail::poly_step;
-        S two_pow_f = r; // Horner: 1 + f (c1 + f (c2 + f (c3 + f (c4 + f r))))
-        for (const E c : {E(0.009666245430707932), E(0.05550500378012657), E(0.24022351205348969),
-                          E(0.6931471228599548), E(1)})
-            two_pow_f = poly_step(f, two_pow_f, S(c));
+        // 1 + f R(f)
+        const S two_pow_f = detail::horner(f, E(1), E(0.6931471228599548), E(0.24022351205348969),
+                                           E(0.05550500378012657), E(0.009666245430707932), E(0.0013333539245650172));
         const S two_pow_k = A::from_bits((k_bits + U(typename layout::bits(layout::bias))) << layout::mantissa_bits);
         const S value = two_pow_f * two_pow_k;
         // x = 0: 0^n = 0 for n > 0, 0^0 = 1
@@ -145,12 +152,10 @@ struct fast_pow_math {
         const S m = select(fold, mantissa * S(E(0.5)), mantissa); // [1/sqrt 2, sqrt 2]
         const S e = field - S(E(layout::bias)) + select(fold, S(E(1)), S(E(0))) - select(tiny, S(E(64)), S(E(0)));
         const S t = m - S(E(1)); // exact (Sterbenz)
-        using detail::poly_step;
-        S q = S(E(0.1716245859861374));
-        for (const E c : {E(-0.26932021975517273), E(0.29569950699806213), E(-0.3593716323375702),
-                          E(0.48062676191329956), E(-0.7213636040687561), E(1.442696452140808)})
-            q = poly_step(t, q, S(c));
-        return poly_step(t, q, e);
+        const S q = detail::horner(t, E(1.442696452140808), E(-0.7213636040687561), E(0.48062676191329956),
+                                   E(-0.3593716323375702), E(0.29569950699806213), E(-0.26932021975517273),
+                                   E(0.1716245859861374));
+        return detail::poly_step(t, q, e); // e + t Q(t)
     }
 };
 
