@@ -266,6 +266,33 @@ TEMPLATE_TEST_CASE("a light behind the surface: no diffuse, no specular (f_i = 0
     }
 }
 
+TEMPLATE_TEST_CASE("lights behind the surface add exactly their ambient parts: the same bits as ambient lights",
+                   "[illumination][facing]", float, double) {
+    using T = TestType;
+    using C = rgb<T>;
+    const material<C> m(grey<C>(0.2), grey<C>(0.8), grey<C>(1), T(30), C{{T(0), T(0.05), T(0.3)}});
+    // N = +z: the directional light is behind, the second one grazing (N.L = 0), the point light
+    // behind at distance sqrt(4.25) without attenuation (factor 1): only their ambient terms
+    // remain, which ambient lights of the same I_a add in the same order
+    const auto behind = std::tuple{ambient_light<C>{grey<C>(0.5)},
+                                   directional_light<C>{{0, 0, -1}, grey<C>(0.25), grey<C>(1), grey<C>(1)},
+                                   directional_light<C>{{1, 0, 0}, grey<C>(0.125), grey<C>(1), grey<C>(1)},
+                                   point_light<C>({0.5f, 0, -2}, grey<C>(0.375), grey<C>(1), grey<C>(1))};
+    const auto ambient = std::tuple{ambient_light<C>{grey<C>(0.5)}, ambient_light<C>{grey<C>(0.25)},
+                                    ambient_light<C>{grey<C>(0.125)}, ambient_light<C>{grey<C>(0.375)}};
+    const v3<T> p(0), n(0, 0, 1);
+    const auto same_bits = [&](const auto& model, const auto& viewer) {
+        const auto a = make_shader(m, behind, model, viewer).shade_parts(p, n);
+        const auto b = make_shader(m, ambient, model, viewer).shade_parts(p, n);
+        CHECK(std::memcmp(&a, &b, sizeof a) == 0);
+        CHECK(double(a.primary[1]) == Approx(0.05 + 0.2 * 1.25).epsilon(1e-6));
+        CHECK(a.secondary[1] == T(0));
+    };
+    same_bits(lambert{}, infinite_viewer{});
+    same_bits(blinn_phong{}, infinite_viewer{});
+    same_bits(phong{}, local_viewer{{0, 0, 3}});
+}
+
 TEMPLATE_TEST_CASE("n = 0: 0^0 = 1, so the specular is k_s I_s wherever N.L > 0", "[illumination][phong]", float, double) {
     using T = TestType;
     using C = gray<T>;

@@ -2,6 +2,8 @@
 // type, attenuation 1/(k0 + k1 d + k2 d^2), the spot cone and exponent.
 #include <catch2/catch.hpp>
 
+#include "require_invalid.hpp"
+
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -12,20 +14,6 @@
 using namespace illum;
 
 namespace {
-template <class F>
-void require_invalid(F&& f, std::initializer_list<const char*> parts) {
-    try {
-        f();
-    } catch (const invalid_parameter& e) {
-        const std::string message = e.what();
-        for (const char* part : parts) {
-            INFO("message: " << message);
-            CHECK(message.find(part) != std::string::npos);
-        }
-        return;
-    }
-    FAIL("no invalid_parameter thrown");
-}
 double rad(double degrees) { return degrees * std::numbers::pi / 180; }
 const float nan_f = std::numeric_limits<float>::quiet_NaN();
 const float inf_f = std::numeric_limits<float>::infinity();

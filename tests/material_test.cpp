@@ -2,30 +2,14 @@
 // of every parameter (invalid_parameter naming it).
 #include <catch2/catch.hpp>
 
+#include "require_invalid.hpp"
+
 #include <limits>
 #include <string>
 
 #include <illum/material.hpp>
 
 using namespace illum;
-
-namespace {
-/// Runs f and requires an invalid_parameter whose message contains every part.
-template <class F>
-void require_invalid(F&& f, std::initializer_list<const char*> parts) {
-    try {
-        f();
-    } catch (const invalid_parameter& e) {
-        const std::string message = e.what();
-        for (const char* part : parts) {
-            INFO("message: " << message);
-            CHECK(message.find(part) != std::string::npos);
-        }
-        return;
-    }
-    FAIL("no invalid_parameter thrown");
-}
-} // namespace
 
 static_assert(material<rgb_f>{}.diffuse()[0] == 0.8f);
 static_assert(material<rgb_f>::coefficients(0.2f, 0.4f, 0.f, 0.f).diffuse()[1] == 0.4f);

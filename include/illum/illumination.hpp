@@ -190,7 +190,8 @@ public:
     using math_type = Math;
 
     shader(BoundSet bound, const material<C>& m, C constant, Model model, ViewerT viewer, Math math)
-        : bound_(std::move(bound)), constant_(constant), shininess_(m.shininess()),
+        // + zero turns a -0 channel into +0: the sums start at +0 or above (see accumulate)
+        : bound_(std::move(bound)), constant_(constant + C::zero()), shininess_(m.shininess()),
           alpha_(m.diffuse()[C::channels - 1]), model_(model), viewer_(viewer), math_(math) {}
 
     /// Primary and secondary colour at P with unit normal N.
@@ -243,6 +244,12 @@ private:
             const incidence<S> inc = b.light.incident(p, math_);
             const S n_dot_l = dot3(n, inc.light_vector);
             if constexpr (Model::reflects_ambient && !at_infinity_v<L>) add(out.primary, b.ambient, inc.factor);
+            // N.L <= 0 (or NaN) at every point (every lane of a batch): the diffuse and specular
+            // terms below would add exactly +0 to each sum (their weights are 0 there, factor and
+            // k * I are finite and >= 0, and the sums are never -0), so skipping them gives the
+            // same bits and saves the specular term (its pow, a point light's half vector).
+            if constexpr (Model::reflects_diffuse || Model::reflects_specular)
+                if (!any_lane<S>(S(E(0)) < n_dot_l)) return;
             if constexpr (Model::reflects_diffuse) add(out.primary, b.diffuse, inc.factor * positive_part(n_dot_l));
             if constexpr (Model::reflects_specular) {
                 const S term = [&] {

@@ -92,4 +92,19 @@ inline S sqrt(const S& a) noexcept { return scalar_traits<S>::sqrt(a); }
 template <BatchScalar S>
 constexpr S positive_part(const S& a) noexcept { return scalar_traits<S>::positive_part(a); }
 
+/// Whether any lane of mask m is set: m itself for float and double; for a batch type,
+/// scalar_traits<S>::any(m) where its traits supply it, else true (every mask counts as set,
+/// so code that skips work when no lane needs it simply never skips).
+template <class S>
+constexpr bool any_lane(const mask_t<S>& m) noexcept {
+    if constexpr (std::is_same_v<mask_t<S>, bool>)
+        return m;
+    else if constexpr (requires {
+                           { scalar_traits<S>::any(m) } -> std::convertible_to<bool>;
+                       })
+        return scalar_traits<S>::any(m);
+    else
+        return true;
+}
+
 } // namespace illum

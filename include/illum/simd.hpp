@@ -54,6 +54,8 @@ struct scalar_traits<std::experimental::simd<T, Abi>> {
     static batch sqrt(const batch& a) noexcept { return std::experimental::sqrt(a); }
     /// a where a > 0, else 0 (NaN lanes give 0).
     static batch positive_part(const batch& a) noexcept { return select(batch(T(0)) < a, a, batch(T(0))); }
+    /// Whether any lane of m is set (any_lane).
+    static bool any(const mask& m) noexcept { return std::experimental::any_of(m); }
 };
 
 static_assert(Scalar<batch_f> && Scalar<batch_d> && Scalar<std::experimental::fixed_size_simd<float, 8>>);
