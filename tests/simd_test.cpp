@@ -229,6 +229,27 @@ TEMPLATE_TEST_CASE("load_lanes pads the tail with the last point; lane() reads o
     CHECK(lane(none, 0) == glm::vec3(0));
 }
 
+TEMPLATE_TEST_CASE("fast_pow_math's polynomial step on a batch rounds as the scalar one, lane by lane, bit for bit",
+                   "[simd][fast_math]", batch_f, batch_d, (stdx::fixed_size_simd<float, 8>)) {
+    using B = TestType;
+    using E = element_t<B>;
+    // a * b + c with a cancelling product: a fused step keeps the low bits of a * b, a
+    // multiply-add loses them, so a mixed-up operand order or rounding shows in every lane
+    const B a([](auto k) { return E(1) + E(int(k) + 1) * std::numeric_limits<E>::epsilon(); });
+    const B b([](auto k) { return E(1) - E(int(k) + 1) * std::numeric_limits<E>::epsilon(); });
+    const B c(E(-1));
+    const B r = detail::poly_step(a, b, c);
+    for (std::size_t i = 0; i < lanes_v<B>; ++i) {
+        const E expected = detail::poly_step(E(a[i]), E(b[i]), E(-1));
+        CHECK(std::bit_cast<std::conditional_t<sizeof(E) == 4, std::uint32_t, std::uint64_t>>(E(r[i])) ==
+              std::bit_cast<std::conditional_t<sizeof(E) == 4, std::uint32_t, std::uint64_t>>(expected));
+#if defined(__FMA__)
+        CHECK(expected == -E(int(i) + 1) * E(int(i) + 1) * std::numeric_limits<E>::epsilon() *
+                              std::numeric_limits<E>::epsilon()); // fused: exactly -(k eps)^2
+#endif
+    }
+}
+
 TEMPLATE_TEST_CASE("fast math policies on a batch equal the scalar policies lane by lane", "[simd][fast_math]", batch_f,
                    (stdx::fixed_size_simd<float, 8>)) {
     using B = TestType;

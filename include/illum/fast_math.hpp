@@ -63,8 +63,12 @@ struct ieee_layout {
 template <class S>
 S poly_step(const S& a, const S& b, const S& c) noexcept {
 #if defined(__FMA__)
-    using std::fma;
-    return fma(a, b, c);
+    if constexpr (requires { ieee_access<S>::fma(a, b, c); }) {
+        return ieee_access<S>::fma(a, b, c); // batches (simd.hpp)
+    } else {
+        using std::fma;
+        return fma(a, b, c);
+    }
 #else
     return a * b + c;
 #endif

@@ -6,6 +6,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <experimental/simd>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 #include <span>
 
 #include <glm/vec3.hpp>
@@ -76,6 +79,19 @@ struct ieee_access<std::experimental::simd<T, Abi>> {
         return batch([&](auto k) { return static_cast<T>(table[i[k]]); });
     }
     static bool any(const typename batch::mask_type& m) noexcept { return std::experimental::any_of(m); }
+    /// a * b + c rounded once (fast_pow_math's poly_step). With AVX-512 the native 16-float and
+    /// 8-double batches use the instruction directly: std::experimental::fma is an out-of-line
+    /// call at GCC 12's default inlining limits, which halved the 16-lane kernel's throughput.
+    static batch fma(const batch& a, const batch& b, const batch& c) noexcept {
+#if defined(__AVX512F__)
+        if constexpr (std::is_same_v<T, float> && batch::size() == 16 && requires { static_cast<__m512>(a); })
+            return batch(_mm512_fmadd_ps(static_cast<__m512>(a), static_cast<__m512>(b), static_cast<__m512>(c)));
+        else if constexpr (std::is_same_v<T, double> && batch::size() == 8 && requires { static_cast<__m512d>(a); })
+            return batch(_mm512_fmadd_pd(static_cast<__m512d>(a), static_cast<__m512d>(b), static_cast<__m512d>(c)));
+        else
+#endif
+            return std::experimental::fma(a, b, c);
+    }
 };
 } // namespace detail
 
