@@ -22,7 +22,8 @@ namespace detail {
 /// fast policies are written against. Specialised here for float and double and in simd.hpp
 /// for SIMD batches. Members: `bits` (unsigned integer, or integer batch, of the same width),
 /// `to_bits`/`from_bits` (bit casts), `to_index` (truncation of a value in [0, 2^31) to
-/// `bits`), `index_to_value`, `gather(table, index)` and `any(mask)`.
+/// `bits`), `index_to_value`, `gather(table, index)` and, optionally, `fma(a, b, c)` (a fused
+/// multiply-add for poly_step; std::fma otherwise).
 template <class S>
 struct ieee_access;
 
@@ -35,7 +36,6 @@ struct ieee_access<T> {
     static bits to_index(T x) noexcept { return static_cast<bits>(x); }
     static T index_to_value(bits i) noexcept { return static_cast<T>(i); }
     static T gather(const float* table, bits i) noexcept { return static_cast<T>(table[i]); }
-    static bool any(bool m) noexcept { return m; }
 };
 
 /// IEEE-754 binary32 / binary64 layout constants of element type E.
@@ -239,7 +239,7 @@ public:
         const S above = A::gather(table_.data() + 1, index);
         S result = below + weight * (above - below);
         const auto tabulated = n == S(E(shininess_));
-        if (A::any(!tabulated)) result = select(tabulated, result, exact_math::pow(x, n));
+        if (any_lane<S>(!tabulated)) result = select(tabulated, result, exact_math::pow(x, n));
         return result;
     }
 

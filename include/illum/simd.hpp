@@ -78,7 +78,6 @@ struct ieee_access<std::experimental::simd<T, Abi>> {
     static batch gather(const float* table, const bits& i) noexcept {
         return batch([&](auto k) { return static_cast<T>(table[i[k]]); });
     }
-    static bool any(const typename batch::mask_type& m) noexcept { return std::experimental::any_of(m); }
     /// a * b + c rounded once (fast_pow_math's poly_step). With AVX-512 the native 16-float and
     /// 8-double batches use the instruction directly: std::experimental::fma is an out-of-line
     /// call at GCC 12's default inlining limits, which halved the 16-lane kernel's throughput.
