@@ -1,6 +1,9 @@
 // Shading-kernel benchmarks: the illumination equation per point for every model x light count
 // x light kind x scalar x colour x math policy, the SIMD batch version, and the
-// pay-for-what-you-use pairs. Counter "points/s" is shaded points per second (one thread).
+// pay-for-what-you-use pairs. Counter "points/s" is shaded points per second (one thread);
+// the first benchmark, peak/fma/simd<lanes>, measures the core's peak rate (counter "flops/s").
+// Google Benchmark's CSV reporter needs one counter set: with --benchmark_format=csv, filter
+// either the peak or the kernels (console and JSON output take both).
 //
 // Points are a pre-generated array of random positions and random unit normals (not constant
 // foldable); each iteration shades all of them into an output array that is handed to
@@ -352,9 +355,39 @@ void register_all() {
     benchmark::RegisterBenchmark("pay/lambert/8_directional/by_hand_unrolled", bm_lambert_by_hand<true>);
 }
 
+// ------------------------------------------------------------------ the machine's peak
+
+/// This core's peak single-precision rate, measured: 16 independent chains of fused
+/// multiply-adds on the native batch (more chains than FMA latency x FMA pipes, so the pipes,
+/// not the latency, limit it), through the same poly_step the fast pow uses (the FMA
+/// instruction with -march=native here). Counter "flops/s": 2 flops per lane per FMA. The
+/// kernels' fraction of peak (docs/kernels.md) divides their flops/s by this, from one run.
+void bm_peak_fma(benchmark::State& state) {
+    using B = batch_f;
+    constexpr int chains = 16;
+    constexpr long steps = 4096;
+    B acc[chains];
+    for (int i = 0; i < chains; ++i) acc[i] = B(1.0f + 0.001f * float(i));
+    B a(0.999999f), b(1e-7f);
+    benchmark::DoNotOptimize(a);
+    benchmark::DoNotOptimize(b);
+    for (auto _ : state) {
+        for (long k = 0; k < steps; ++k) {
+#pragma GCC unroll 16
+            for (int i = 0; i < chains; ++i) acc[i] = detail::poly_step(acc[i], a, b);
+        }
+        for (int i = 0; i < chains; ++i) benchmark::DoNotOptimize(acc[i]);
+    }
+    state.counters["flops/s"] = benchmark::Counter(2.0 * double(lanes_v<B>) * chains * double(steps) *
+                                                       double(state.iterations()),
+                                                   benchmark::Counter::kIsRate);
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
+    benchmark::RegisterBenchmark((std::string("peak/fma/simd") + std::to_string(lanes_v<batch_f>)).c_str(),
+                                 bm_peak_fma);
     register_all();
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

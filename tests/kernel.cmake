@@ -36,3 +36,16 @@ if(TARGET simd_native_test)
   # use) passes at every level.
   target_compile_options(simd_native_test PRIVATE -O2)
 endif()
+
+# The lane operations are inlined at the compiler's default limits (ILLUM_ALWAYS_INLINE,
+# detail/inline.hpp): inline/inline_probe.cpp's 16-lane kernels are compiled like a user's -O3
+# -march=native build and their object must hold no out-of-line copy of one (check_inline.cmake).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_NM)
+  add_library(inline_probe OBJECT inline/inline_probe.cpp)
+  target_link_libraries(inline_probe PRIVATE illum::illum)
+  illum_project_options(inline_probe)
+  target_compile_options(inline_probe PRIVATE -O3 -march=native -Wno-uninitialized)
+  add_test(NAME inline_probe
+           COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DOBJECTS=$<TARGET_OBJECTS:inline_probe>"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/inline/check_inline.cmake)
+endif()

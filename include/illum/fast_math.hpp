@@ -31,11 +31,11 @@ template <std::floating_point T>
     requires(std::numeric_limits<T>::is_iec559 && (sizeof(T) == 4 || sizeof(T) == 8))
 struct ieee_access<T> {
     using bits = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
-    static bits to_bits(T x) noexcept { return std::bit_cast<bits>(x); }
-    static T from_bits(bits b) noexcept { return std::bit_cast<T>(b); }
-    static bits to_index(T x) noexcept { return static_cast<bits>(x); }
-    static T index_to_value(bits i) noexcept { return static_cast<T>(i); }
-    static T gather(const float* table, bits i) noexcept { return static_cast<T>(table[i]); }
+    ILLUM_ALWAYS_INLINE static bits to_bits(T x) noexcept { return std::bit_cast<bits>(x); }
+    ILLUM_ALWAYS_INLINE static T from_bits(bits b) noexcept { return std::bit_cast<T>(b); }
+    ILLUM_ALWAYS_INLINE static bits to_index(T x) noexcept { return static_cast<bits>(x); }
+    ILLUM_ALWAYS_INLINE static T index_to_value(bits i) noexcept { return static_cast<T>(i); }
+    ILLUM_ALWAYS_INLINE static T gather(const float* table, bits i) noexcept { return static_cast<T>(table[i]); }
 };
 
 /// IEEE-754 binary32 / binary64 layout constants of element type E.
@@ -61,7 +61,7 @@ struct ieee_layout {
 /// same choice in one translation unit, so their results stay bit-identical; the error bound
 /// of fast_pow_math holds either way (tests/fast_math_test.cpp runs in both builds).
 template <class S>
-S poly_step(const S& a, const S& b, const S& c) noexcept {
+ILLUM_ALWAYS_INLINE S poly_step(const S& a, const S& b, const S& c) noexcept {
 #if defined(__FMA__)
     if constexpr (requires { ieee_access<S>::fma(a, b, c); }) {
         return ieee_access<S>::fma(a, b, c); // batches (simd.hpp)
@@ -75,7 +75,10 @@ S poly_step(const S& a, const S& b, const S& c) noexcept {
 }
 
 /// c0 + x (c1 + x (c2 + ...)) by Horner's rule, one poly_step per coefficient after the last,
-/// unrolled at compile time (coefficients in ascending order of degree).
+/// unrolled at compile time (coefficients in ascending order of degree). Not always_inline: a
+/// recursion cannot be promised inline, and a loop over an array of the coefficients instead
+/// stopped GCC from vectorising the scalar one-light kernel across points (kernel_bench scalar
+/// Blinn-Phong 1 light fast_pow 356 -> 129 M points/s).
 template <class S, class E, class... Rest>
 S horner(const S& x, E c0, Rest... rest) noexcept {
     if constexpr (sizeof...(Rest) == 0)
@@ -108,7 +111,7 @@ struct fast_pow_math {
     static constexpr bool renormalize = true;
 
     template <class S>
-    static S pow(S x, S n) noexcept {
+    ILLUM_ALWAYS_INLINE static S pow(S x, S n) noexcept {
         using E = element_t<S>;
         using A = detail::ieee_access<S>;
         using layout = detail::ieee_layout<E>;
@@ -133,7 +136,7 @@ struct fast_pow_math {
     }
 
     template <class S>
-    static S rsqrt(S x) noexcept {
+    ILLUM_ALWAYS_INLINE static S rsqrt(S x) noexcept {
         return exact_math::rsqrt(x);
     }
 
@@ -141,7 +144,7 @@ struct fast_pow_math {
     /// <= 1.6e-6 (1.12e-6 from Q, the rest float rounding); log2 1 = 0 and log2 2^k = k
     /// exactly; x = 0 gives a finite large negative value (pow handles 0 itself).
     template <class S>
-    static S log2(S x) noexcept {
+    ILLUM_ALWAYS_INLINE static S log2(S x) noexcept {
         using E = element_t<S>;
         using A = detail::ieee_access<S>;
         using layout = detail::ieee_layout<E>;
@@ -178,7 +181,7 @@ struct schlick_math {
     static constexpr bool renormalize = true;
 
     template <class S>
-    static S pow(S x, S n) noexcept {
+    ILLUM_ALWAYS_INLINE static S pow(S x, S n) noexcept {
         using E = element_t<S>;
         const S denominator = n - n * x + x;
         const auto positive = S(E(0)) < denominator;
@@ -186,7 +189,7 @@ struct schlick_math {
     }
 
     template <class S>
-    static S rsqrt(S x) noexcept {
+    ILLUM_ALWAYS_INLINE static S rsqrt(S x) noexcept {
         return exact_math::rsqrt(x);
     }
 };
@@ -228,7 +231,7 @@ public:
     constexpr const std::array<float, Size + 1>& table() const noexcept { return table_; }
 
     template <class S>
-    S pow(S x, S n) const noexcept {
+    ILLUM_ALWAYS_INLINE S pow(S x, S n) const noexcept {
         using E = element_t<S>;
         using A = detail::ieee_access<S>;
         const S clamped = detail::unit_clamp(x); // [0, 1], NaN -> 0
@@ -244,7 +247,7 @@ public:
     }
 
     template <class S>
-    static S rsqrt(S x) noexcept {
+    ILLUM_ALWAYS_INLINE static S rsqrt(S x) noexcept {
         return exact_math::rsqrt(x);
     }
 
@@ -279,12 +282,12 @@ struct rsqrt_newton_math {
     static constexpr bool renormalize = true;
 
     template <class S>
-    static S pow(S x, S n) noexcept {
+    ILLUM_ALWAYS_INLINE static S pow(S x, S n) noexcept {
         return exact_math::pow(x, n);
     }
 
     template <class S>
-    static S rsqrt(S x) noexcept {
+    ILLUM_ALWAYS_INLINE static S rsqrt(S x) noexcept {
         using E = element_t<S>;
         const S y = detail::rsqrt_bit_estimate(x, detail::rsqrt_magic<E>(true));
         return y * (S(E(1.5)) - S(E(0.5)) * x * y * y);
@@ -298,12 +301,12 @@ struct rsqrt_estimate_math {
     static constexpr bool renormalize = true;
 
     template <class S>
-    static S pow(S x, S n) noexcept {
+    ILLUM_ALWAYS_INLINE static S pow(S x, S n) noexcept {
         return exact_math::pow(x, n);
     }
 
     template <class S>
-    static S rsqrt(S x) noexcept {
+    ILLUM_ALWAYS_INLINE static S rsqrt(S x) noexcept {
         using E = element_t<S>;
         return detail::rsqrt_bit_estimate(x, detail::rsqrt_magic<E>(false));
     }

@@ -43,6 +43,10 @@ struct attenuation {
     /// True when the factor is 1 everywhere (k0 = 1, k1 = k2 = 0).
     constexpr bool is_none() const noexcept { return constant == 1 && linear == 0 && quadratic == 0; }
 
+    /// Not ILLUM_ALWAYS_INLINE: forced into point_light::incident as well, GCC 12 at -O3
+    /// computed wrong lanes for fixed_size_simd<float, 8> at the default ISA (simd_test's
+    /// "fixed_size_simd<float, 8> shader equals the scalar shader", Phong with point lights;
+    /// right at -O2 and with either function left to the inliner).
     template <class S>
     constexpr S operator()(S distance) const noexcept {
         using E = element_t<S>;
@@ -121,7 +125,7 @@ struct directional_light {
     constexpr glm::vec3 direction() const noexcept { return direction_; }
 
     template <class V, class Math = exact_math>
-    constexpr incidence<scalar_of<V>> incident(const V&, const Math& = {}) const noexcept {
+    ILLUM_ALWAYS_INLINE constexpr incidence<scalar_of<V>> incident(const V&, const Math& = {}) const noexcept {
         using S = scalar_of<V>;
         using E = element_t<S>;
         return {vec3<S>(S(E(direction_.x)), S(E(direction_.y)), S(E(direction_.z))), S(E(1))};
@@ -157,7 +161,7 @@ struct point_light {
     constexpr const attenuation& falloff() const noexcept { return att_; }
 
     template <class V, class Math = exact_math>
-    incidence<scalar_of<V>> incident(const V& p, const Math& math = {}) const noexcept {
+    ILLUM_ALWAYS_INLINE incidence<scalar_of<V>> incident(const V& p, const Math& math = {}) const noexcept {
         using S = scalar_of<V>;
         using E = element_t<S>;
         const vec3<S> to_light = vec3<S>(S(E(position_.x)), S(E(position_.y)), S(E(position_.z))) - p;
@@ -223,7 +227,7 @@ struct spot_light {
     constexpr const attenuation& falloff() const noexcept { return att_; }
 
     template <class V, class Math = exact_math>
-    incidence<scalar_of<V>> incident(const V& p, const Math& math = {}) const noexcept {
+    ILLUM_ALWAYS_INLINE incidence<scalar_of<V>> incident(const V& p, const Math& math = {}) const noexcept {
         using S = scalar_of<V>;
         using E = element_t<S>;
         const vec3<S> to_light = vec3<S>(S(E(position_.x)), S(E(position_.y)), S(E(position_.z))) - p;

@@ -26,12 +26,12 @@ concept MathPolicy = requires(const M& m, S x) {
 struct exact_math {
     static constexpr bool renormalize = true;
     template <class S>
-    static S pow(S x, S n) noexcept {
+    ILLUM_ALWAYS_INLINE static S pow(S x, S n) noexcept {
         using std::pow;
         return pow(x, n);
     }
     template <class S>
-    static S rsqrt(S x) noexcept {
+    ILLUM_ALWAYS_INLINE static S rsqrt(S x) noexcept {
         using std::sqrt;
         return S(element_t<S>(1)) / sqrt(x);
     }
@@ -42,7 +42,7 @@ namespace detail {
 /// select rather than min: with min here, GCC 12 -O3 gave wrong lanes for fixed_size_simd<float, 8>
 /// in simd_test (correct at -O2), apparently a code generation problem in std::experimental::min.
 template <class S>
-constexpr S unit_clamp(const S& x) noexcept {
+ILLUM_ALWAYS_INLINE constexpr S unit_clamp(const S& x) noexcept {
     using E = element_t<S>;
     const S base = positive_part(x);
     return select(base < S(E(1)), base, S(E(1)));
@@ -54,7 +54,7 @@ constexpr S unit_clamp(const S& x) noexcept {
 /// first scaled by an exact power of two when its largest component is tiny (denormal
 /// normals) or huge (a light 1e20 units away), so |v|^2 neither underflows nor overflows.
 template <class V, class Math>
-constexpr V safe_normalize(const V& v, const Math& math) noexcept {
+ILLUM_ALWAYS_INLINE constexpr V safe_normalize(const V& v, const Math& math) noexcept {
     using S = std::remove_cvref_t<decltype(v.x)>;
     using E = element_t<S>;
     constexpr bool is_float = sizeof(E) <= 4;

@@ -61,7 +61,7 @@ struct phong {
     static constexpr bool reflects_specular = true;
 
     template <class V, class Math>
-    constexpr scalar_of<V> specular_term(const V& normal, const V& light_vector, const V& view_vector,
+    ILLUM_ALWAYS_INLINE constexpr scalar_of<V> specular_term(const V& normal, const V& light_vector, const V& view_vector,
                                          scalar_of<V> shininess, const Math& math) const noexcept {
         const V reflected = reflect_about(light_vector, normal);
         return math.pow(detail::unit_clamp(dot3(reflected, view_vector)), shininess);
@@ -77,17 +77,17 @@ struct blinn_phong {
 
     /// H = normalize(L + V) (0 when L = -V).
     template <class V, class Math>
-    constexpr V half_vector(const V& light_vector, const V& view_vector, const Math& math) const noexcept {
+    ILLUM_ALWAYS_INLINE constexpr V half_vector(const V& light_vector, const V& view_vector, const Math& math) const noexcept {
         return safe_normalize(light_vector + view_vector, math);
     }
     /// (N.H)^n with N.H clamped to [0, 1].
     template <class V, class Math>
-    constexpr scalar_of<V> specular_from_half(const V& normal, const V& half, scalar_of<V> shininess,
+    ILLUM_ALWAYS_INLINE constexpr scalar_of<V> specular_from_half(const V& normal, const V& half, scalar_of<V> shininess,
                                               const Math& math) const noexcept {
         return math.pow(detail::unit_clamp(dot3(normal, half)), shininess);
     }
     template <class V, class Math>
-    constexpr scalar_of<V> specular_term(const V& normal, const V& light_vector, const V& view_vector,
+    ILLUM_ALWAYS_INLINE constexpr scalar_of<V> specular_term(const V& normal, const V& light_vector, const V& view_vector,
                                          scalar_of<V> shininess, const Math& math) const noexcept {
         return specular_from_half(normal, half_vector(light_vector, view_vector, math), shininess, math);
     }

@@ -6,6 +6,8 @@
 #include <concepts>
 #include <type_traits>
 
+#include "detail/inline.hpp"
+
 namespace illum {
 
 /// Customisation point: the mask type produced by comparing two scalars. `bool` for plain
@@ -39,24 +41,24 @@ concept Scalar = requires(S a, S b, mask_t<S> m) {
 /// Branch-free helpers. Found by ordinary lookup for float/double; batch types provide
 /// overloads with the same names in `illum::` (see simd.hpp).
 template <std::floating_point S>
-constexpr S select(bool m, S a, S b) noexcept { return m ? a : b; }
+ILLUM_ALWAYS_INLINE constexpr S select(bool m, S a, S b) noexcept { return m ? a : b; }
 
 template <std::floating_point S>
-constexpr S max(S a, S b) noexcept { return a > b ? a : b; }
+ILLUM_ALWAYS_INLINE constexpr S max(S a, S b) noexcept { return a > b ? a : b; }
 
 template <std::floating_point S>
-constexpr S min(S a, S b) noexcept { return a < b ? a : b; }
+ILLUM_ALWAYS_INLINE constexpr S min(S a, S b) noexcept { return a < b ? a : b; }
 
 template <std::floating_point S>
-inline S sqrt(S a) noexcept { return std::sqrt(a); }
+ILLUM_ALWAYS_INLINE S sqrt(S a) noexcept { return std::sqrt(a); }
 
 template <std::floating_point S>
-constexpr S abs(S a) noexcept { return a < S(0) ? -a : a; }
+ILLUM_ALWAYS_INLINE constexpr S abs(S a) noexcept { return a < S(0) ? -a : a; }
 
 /// max(a, 0) that also maps NaN to 0 (a NaN comparison is false), so a bad dot product
 /// can never leak a NaN into a colour.
 template <std::floating_point S>
-constexpr S positive_part(S a) noexcept { return a > S(0) ? a : S(0); }
+ILLUM_ALWAYS_INLINE constexpr S positive_part(S a) noexcept { return a > S(0) ? a : S(0); }
 
 /// A SIMD batch scalar: its scalar_traits specialisation supplies the lane-wise operations
 /// as static members (see simd.hpp). The forwarding overloads below are declared here, before
@@ -75,28 +77,28 @@ concept BatchScalar = requires(const S& a, const mask_t<S>& m) {
 
 /// Lane-wise m ? a : b.
 template <BatchScalar S>
-constexpr S select(const mask_t<S>& m, const S& a, const S& b) noexcept { return scalar_traits<S>::select(m, a, b); }
+ILLUM_ALWAYS_INLINE constexpr S select(const mask_t<S>& m, const S& a, const S& b) noexcept { return scalar_traits<S>::select(m, a, b); }
 /// Lane-wise max(a, b).
 template <BatchScalar S>
-constexpr S max(const S& a, const S& b) noexcept { return scalar_traits<S>::max(a, b); }
+ILLUM_ALWAYS_INLINE constexpr S max(const S& a, const S& b) noexcept { return scalar_traits<S>::max(a, b); }
 /// Lane-wise min(a, b).
 template <BatchScalar S>
-constexpr S min(const S& a, const S& b) noexcept { return scalar_traits<S>::min(a, b); }
+ILLUM_ALWAYS_INLINE constexpr S min(const S& a, const S& b) noexcept { return scalar_traits<S>::min(a, b); }
 /// Lane-wise |a|.
 template <BatchScalar S>
-constexpr S abs(const S& a) noexcept { return scalar_traits<S>::abs(a); }
+ILLUM_ALWAYS_INLINE constexpr S abs(const S& a) noexcept { return scalar_traits<S>::abs(a); }
 /// Lane-wise square root.
 template <BatchScalar S>
-inline S sqrt(const S& a) noexcept { return scalar_traits<S>::sqrt(a); }
+ILLUM_ALWAYS_INLINE S sqrt(const S& a) noexcept { return scalar_traits<S>::sqrt(a); }
 /// Lane-wise max(a, 0) with NaN lanes mapped to 0.
 template <BatchScalar S>
-constexpr S positive_part(const S& a) noexcept { return scalar_traits<S>::positive_part(a); }
+ILLUM_ALWAYS_INLINE constexpr S positive_part(const S& a) noexcept { return scalar_traits<S>::positive_part(a); }
 
 /// Whether any lane of mask m is set: m itself for float and double; for a batch type,
 /// scalar_traits<S>::any(m) where its traits supply it, else true (every mask counts as set,
 /// so code that skips work when no lane needs it simply never skips).
 template <class S>
-constexpr bool any_lane(const mask_t<S>& m) noexcept {
+ILLUM_ALWAYS_INLINE constexpr bool any_lane(const mask_t<S>& m) noexcept {
     if constexpr (std::is_same_v<mask_t<S>, bool>)
         return m;
     else if constexpr (requires {

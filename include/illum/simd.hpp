@@ -41,7 +41,7 @@ struct scalar_traits<std::experimental::simd<T, Abi>> {
     static constexpr std::size_t lanes = batch::size();
 
     /// Lane-wise m ? a : b.
-    static batch select(const mask& m, const batch& a, const batch& b) noexcept {
+    ILLUM_ALWAYS_INLINE static batch select(const mask& m, const batch& a, const batch& b) noexcept {
         batch r = b;
         std::experimental::where(m, r) = a;
         return r;
@@ -50,15 +50,15 @@ struct scalar_traits<std::experimental::simd<T, Abi>> {
     /// std::experimental::min/max on fixed_size_simd<float, 8> gave wrong lanes at GCC 12
     /// -O3 in tests/simd_test.cpp. Unqualified calls in illum:: may still pick
     /// std::experimental::max/min by argument-dependent lookup (they are more specialised).
-    static batch max(const batch& a, const batch& b) noexcept { return select(b < a, a, b); }
+    ILLUM_ALWAYS_INLINE static batch max(const batch& a, const batch& b) noexcept { return select(b < a, a, b); }
     /// a < b ? a : b per lane (NaN in a gives b).
-    static batch min(const batch& a, const batch& b) noexcept { return select(a < b, a, b); }
-    static batch abs(const batch& a) noexcept { return std::experimental::abs(a); }
-    static batch sqrt(const batch& a) noexcept { return std::experimental::sqrt(a); }
+    ILLUM_ALWAYS_INLINE static batch min(const batch& a, const batch& b) noexcept { return select(a < b, a, b); }
+    ILLUM_ALWAYS_INLINE static batch abs(const batch& a) noexcept { return std::experimental::abs(a); }
+    ILLUM_ALWAYS_INLINE static batch sqrt(const batch& a) noexcept { return std::experimental::sqrt(a); }
     /// a where a > 0, else 0 (NaN lanes give 0).
-    static batch positive_part(const batch& a) noexcept { return select(batch(T(0)) < a, a, batch(T(0))); }
+    ILLUM_ALWAYS_INLINE static batch positive_part(const batch& a) noexcept { return select(batch(T(0)) < a, a, batch(T(0))); }
     /// Whether any lane of m is set (any_lane).
-    static bool any(const mask& m) noexcept { return std::experimental::any_of(m); }
+    ILLUM_ALWAYS_INLINE static bool any(const mask& m) noexcept { return std::experimental::any_of(m); }
 };
 
 static_assert(Scalar<batch_f> && Scalar<batch_d> && Scalar<std::experimental::fixed_size_simd<float, 8>>);
@@ -71,17 +71,17 @@ template <std::floating_point T, class Abi>
 struct ieee_access<std::experimental::simd<T, Abi>> {
     using batch = std::experimental::simd<T, Abi>;
     using bits = std::experimental::rebind_simd_t<typename ieee_access<T>::bits, batch>;
-    static bits to_bits(const batch& x) noexcept { return std::experimental::__proposed::simd_bit_cast<bits>(x); }
-    static batch from_bits(const bits& b) noexcept { return std::experimental::__proposed::simd_bit_cast<batch>(b); }
-    static bits to_index(const batch& x) noexcept { return std::experimental::static_simd_cast<bits>(x); }
-    static batch index_to_value(const bits& i) noexcept { return std::experimental::static_simd_cast<batch>(i); }
-    static batch gather(const float* table, const bits& i) noexcept {
+    ILLUM_ALWAYS_INLINE static bits to_bits(const batch& x) noexcept { return std::experimental::__proposed::simd_bit_cast<bits>(x); }
+    ILLUM_ALWAYS_INLINE static batch from_bits(const bits& b) noexcept { return std::experimental::__proposed::simd_bit_cast<batch>(b); }
+    ILLUM_ALWAYS_INLINE static bits to_index(const batch& x) noexcept { return std::experimental::static_simd_cast<bits>(x); }
+    ILLUM_ALWAYS_INLINE static batch index_to_value(const bits& i) noexcept { return std::experimental::static_simd_cast<batch>(i); }
+    ILLUM_ALWAYS_INLINE static batch gather(const float* table, const bits& i) noexcept {
         return batch([&](auto k) { return static_cast<T>(table[i[k]]); });
     }
     /// a * b + c rounded once (fast_pow_math's poly_step). With AVX-512 the native 16-float and
     /// 8-double batches use the instruction directly: std::experimental::fma is an out-of-line
     /// call at GCC 12's default inlining limits, which halved the 16-lane kernel's throughput.
-    static batch fma(const batch& a, const batch& b, const batch& c) noexcept {
+    ILLUM_ALWAYS_INLINE static batch fma(const batch& a, const batch& b, const batch& c) noexcept {
 #if defined(__AVX512F__)
         if constexpr (std::is_same_v<T, float> && batch::size() == 16 && requires { static_cast<__m512>(a); })
             return batch(_mm512_fmadd_ps(static_cast<__m512>(a), static_cast<__m512>(b), static_cast<__m512>(c)));

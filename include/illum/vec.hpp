@@ -21,11 +21,11 @@ struct batch_vec3 {
     constexpr batch_vec3(S x_, S y_, S z_) : x(x_), y(y_), z(z_) {}
     template <class T>
     constexpr batch_vec3(const glm::vec<3, T>& v) : x(S(v.x)), y(S(v.y)), z(S(v.z)) {}
-    friend constexpr batch_vec3 operator+(const batch_vec3& a, const batch_vec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-    friend constexpr batch_vec3 operator-(const batch_vec3& a, const batch_vec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-    friend constexpr batch_vec3 operator-(const batch_vec3& a) { return {-a.x, -a.y, -a.z}; }
-    friend constexpr batch_vec3 operator*(const S& s, const batch_vec3& a) { return {s * a.x, s * a.y, s * a.z}; }
-    friend constexpr batch_vec3 operator*(const batch_vec3& a, const S& s) { return {s * a.x, s * a.y, s * a.z}; }
+    ILLUM_ALWAYS_INLINE friend constexpr batch_vec3 operator+(const batch_vec3& a, const batch_vec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+    ILLUM_ALWAYS_INLINE friend constexpr batch_vec3 operator-(const batch_vec3& a, const batch_vec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+    ILLUM_ALWAYS_INLINE friend constexpr batch_vec3 operator-(const batch_vec3& a) { return {-a.x, -a.y, -a.z}; }
+    ILLUM_ALWAYS_INLINE friend constexpr batch_vec3 operator*(const S& s, const batch_vec3& a) { return {s * a.x, s * a.y, s * a.z}; }
+    ILLUM_ALWAYS_INLINE friend constexpr batch_vec3 operator*(const batch_vec3& a, const S& s) { return {s * a.x, s * a.y, s * a.z}; }
 };
 
 template <class S, bool Plain = std::is_floating_point_v<S>>
@@ -45,11 +45,11 @@ using scalar_of = std::remove_cvref_t<decltype(std::declval<const V&>().x)>;
 
 /// N.L for any 3-vector type with x, y, z members.
 template <class V>
-constexpr auto dot3(const V& a, const V& b) noexcept { return a.x * b.x + a.y * b.y + a.z * b.z; }
+ILLUM_ALWAYS_INLINE constexpr auto dot3(const V& a, const V& b) noexcept { return a.x * b.x + a.y * b.y + a.z * b.z; }
 
 /// Mirror of L about N: R = 2 (N.L) N - L (N unit length).
 template <class V>
-constexpr V reflect_about(const V& light_vector, const V& normal) noexcept {
+ILLUM_ALWAYS_INLINE constexpr V reflect_about(const V& light_vector, const V& normal) noexcept {
     auto twice = dot3(normal, light_vector);
     twice = twice + twice;
     return twice * normal - light_vector;
