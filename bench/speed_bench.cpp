@@ -7,9 +7,10 @@
 // llvmpipe's own pow is an approximation). For flat and Gouraud, simd_fragments batches the
 // per-vertex lighting (their fragments do no shading): registered as scalar_exact (the
 // reference), simd_exact and simd_fast_pow.
-// A timed frame = clear colour and depth (rows split over the same threads, as llvmpipe clears
-// in its threads) + renderer::draw; the first frame is not timed. glibc's heap trimming is off
-// (mallopt, as peer_bench does for llvmpipe).
+// A timed frame = renderer::draw with clear values (a clearing draw: colour and depth cleared as
+// glClear does, then the draw; with tiled_execution each tile is cleared, drawn and streamed
+// to the target by one thread, as llvmpipe bins glClear into its tiles); the first frame is
+// not timed. glibc's heap trimming is off (mallopt, as peer_bench does for llvmpipe).
 #include "peer.hpp"
 
 #include <illum/execution.hpp>
@@ -47,13 +48,8 @@ void frame(benchmark::State& state, peer::tessellation t, peer::light_setup ligh
     illum::image<float> depth(width, height, 1.0f);
     const illum::material<C> mat = s.material<float>();
     const glm::mat4 model_view(s.model_view()), projection(s.projection(width, height));
-    const auto one = [&] {
-        illum::detail::parallel_for(threads, std::size_t(height), [&](std::size_t y) {
-            std::fill_n(colour.view().row(int(y)), width, C::zero());
-            std::fill_n(depth.view().row(int(y)), width, 1.0f);
-        });
-        r.draw({colour.view(), depth.view()}, m, mat, model_view, projection);
-    };
+    const illum::clear_values<C> clear{C::zero(), 1.0f};
+    const auto one = [&] { r.draw({colour.view(), depth.view()}, m, mat, model_view, projection, clear); };
     one();
     for (auto _ : state) {
         one();

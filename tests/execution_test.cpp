@@ -1,13 +1,16 @@
-// Tests of execution.hpp: tiled execution renders bit-identical images to sequential execution for every interpolator, depth mode, cull mode, mesh, thread count and tile size; validation; work splitting.
+// Tests of execution.hpp: tiled execution renders bit-identical images to sequential execution for every interpolator, depth mode, cull mode, mesh, thread count and tile size; clearing draws equal a clear followed by the draw (tile stores, their fallback, viewports, strides); validation; work splitting.
 #include <illum/execution.hpp>
 #include <illum/mesh_generators.hpp>
 #include <illum/renderer.hpp>
+#include <illum/simd_raster.hpp>
 
 #include <catch2/catch.hpp>
 
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <initializer_list>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -18,6 +21,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 using namespace illum;
+namespace stdx = std::experimental;
 
 namespace {
 
@@ -261,4 +265,187 @@ TEST_CASE("tile_of divides pixel offsets by the tile size, with a shift for powe
         CHECK(g.shift == (size == 1 ? 0 : size == 2 ? 1 : size == 64 ? 6 : size == 128 ? 7 : -1));
         for (int d = 0; d < 1000; ++d) REQUIRE(g.tile_of(d) == d / size);
     }
+}
+
+namespace {
+
+/// Pixel (x, y) of a target's previous contents: different everywhere, so a pixel the clear
+/// misses shows.
+C stale_colour(int x, int y) { return C{{float(x) * 0.01f, float(y) * 0.02f, -1.0f}}; }
+float stale_depth(int x, int y) { return 0.5f + float((x * 7 + y * 3) % 11) * 0.01f; }
+
+/// A target of width x height pixels inside buffers with `pad` columns of padding per row
+/// (stride = width + pad), every pixel (padding too) holding stale values.
+struct padded_target {
+    int width, height, stride;
+    std::vector<C> colour;
+    std::vector<float> depth;
+    padded_target(int w, int h, int pad)
+        : width(w), height(h), stride(w + pad), colour(std::size_t(h) * std::size_t(w + pad)),
+          depth(std::size_t(h) * std::size_t(w + pad)) {
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < stride; ++x) {
+                colour[std::size_t(y) * std::size_t(stride) + std::size_t(x)] = stale_colour(x, y);
+                depth[std::size_t(y) * std::size_t(stride) + std::size_t(x)] = stale_depth(x, y);
+            }
+    }
+    render_target<C> target(bool with_depth) {
+        return {image_view<C>(colour.data(), width, height, stride),
+                with_depth ? image_view<float>(depth.data(), width, height, stride) : image_view<float>{}};
+    }
+    bool operator==(const padded_target& o) const {
+        return std::memcmp(colour.data(), o.colour.data(), colour.size() * sizeof(C)) == 0 &&
+               std::memcmp(depth.data(), o.depth.data(), depth.size() * sizeof(float)) == 0;
+    }
+};
+
+struct clear_setup {
+    int width = 123, height = 77, pad = 0;
+    viewport view{0, 0, 123, 77};
+    bool with_depth = true;
+};
+
+const clear_values<C> clear_to{C{{0.125f, 0.25f, 0.375f}}, 0.97f};
+
+/// Draws `m` into a padded target: with the clearing draw (clearing = true) or by
+/// clear_rectangle over the whole target followed by the plain draw.
+template <class Interp, class Fragments, class Exec>
+padded_target draw_cleared(const mesh& m, const clear_setup& s, Exec exec, bool clearing) {
+    renderer<C, Interp, blinn_phong, lights_t, clamp_overflow, infinite_viewer, exact_math, perspective_correct,
+             depth_less, Exec, Fragments>
+        r(scene_lights(), {}, {}, {}, {}, {}, exec);
+    r.options().view = s.view;
+    r.options().cull = cull_mode::back;
+    padded_target t(s.width, s.height, s.pad);
+    const render_target<C> target = t.target(s.with_depth);
+    const glm::mat4 model_view = glm::translate(glm::mat4(1), glm::vec3(0.1f, -0.05f, -3.0f));
+    const glm::mat4 projection =
+        glm::perspective(glm::radians(50.0f), float(std::max(s.view.width, 1)) / float(std::max(s.view.height, 1)), 0.5f, 10.0f);
+    const material<C> mat(C::gray_level(0.2f), C{{0.7f, 0.5f, 0.3f}}, C::gray_level(0.5f), 24.0f);
+    if (clearing) {
+        r.draw(target, m, mat, model_view, projection, clear_to);
+    } else {
+        detail::clear_rectangle(target, clear_to, 0, s.width, 0, s.height);
+        r.draw(target, m, mat, model_view, projection);
+    }
+    return t;
+}
+
+/// Pixels of the target (not the padding) that hold the clear colour.
+int cleared_pixels(const padded_target& t) {
+    int n = 0;
+    for (int y = 0; y < t.height; ++y)
+        for (int x = 0; x < t.width; ++x) n += t.colour[std::size_t(y) * std::size_t(t.stride) + std::size_t(x)] == clear_to.colour;
+    return n;
+}
+
+template <class Interp, class Fragments>
+void check_clearing(const clear_setup& s, std::initializer_list<std::pair<unsigned, int>> runs) {
+    const std::vector<mesh> meshes = {uv_sphere(1.f, 12, 20), triangle_soup(7, 60)};
+    for (std::size_t mi = 0; mi < meshes.size(); ++mi) {
+        const padded_target reference = draw_cleared<Interp, Fragments>(meshes[mi], s, sequential_execution{}, false);
+        // pixels drawn, and (the sphere; the soup has triangles over the whole viewport) pixels
+        // the clear alone sets
+        const int cleared = cleared_pixels(reference);
+        REQUIRE(cleared < s.width * s.height - 100);
+        if (mi == 0) REQUIRE(cleared > 100);
+        INFO("mesh " << mi << " depth " << s.with_depth << " pad " << s.pad);
+        CHECK(draw_cleared<Interp, Fragments>(meshes[mi], s, sequential_execution{}, true) == reference);
+        for (const auto& [threads, tile] : runs) {
+            INFO("threads " << threads << " tile " << tile);
+            CHECK(draw_cleared<Interp, Fragments>(meshes[mi], s, tiled_execution{threads, tile}, true) == reference);
+        }
+    }
+}
+
+template <class Interp, class Fragments>
+void check_clearing_setups() {
+    for (bool with_depth : {true, false}) {
+        clear_setup full;
+        full.with_depth = with_depth;
+        check_clearing<Interp, Fragments>(full, {{1u, 16}, {2u, 64}, {3u, 13}, {2u, 1000}});
+        clear_setup partial = full; // viewport partly outside the target; rows with padding
+        partial.view = {-9, 11, 110, 60};
+        partial.pad = 5;
+        check_clearing<Interp, Fragments>(partial, {{2u, 16}, {3u, 29}});
+    }
+}
+
+} // namespace
+
+TEST_CASE("a clearing draw equals a clear followed by the draw: scalar fragments", "[execution][clear]") {
+    check_clearing_setups<flat_shading<>, scalar_fragments>();
+    check_clearing_setups<gouraud_shading, scalar_fragments>();
+    check_clearing_setups<phong_shading, scalar_fragments>();
+}
+
+TEST_CASE("a clearing draw equals a clear followed by the draw: SIMD fragments", "[execution][clear]") {
+    // Phong's queued fragments point into the worker's tile store: they must be shaded before
+    // the tile is streamed out
+    check_clearing_setups<phong_shading, simd_fragments<>>();
+    check_clearing_setups<gouraud_shading, simd_fragments<>>();
+    check_clearing_setups<phong_shading, simd_fragments<stdx::fixed_size_simd<float, 8>>>();
+}
+
+TEST_CASE("a clearing draw whose tile store would be too large clears in the target", "[execution][clear]") {
+    // tile 1000 on 600 x 600: a store of 599 * 1000 + 600 pixels is 9.6 MB with depth (over
+    // max_tile_store_bytes: tiles cleared in the target) and 7.2 MB without (a store)
+    clear_setup big;
+    big.width = big.height = 600;
+    big.view = {0, 0, 600, 600};
+    using G = detail::tile_grid;
+    const G grid{1000, 1, 1, 0, 0, 600, 600, -1};
+    CHECK_FALSE(detail::tile_store<C>::fits(grid, true));
+    CHECK(detail::tile_store<C>::fits(grid, false));
+    for (bool with_depth : {true, false}) {
+        big.with_depth = with_depth;
+        INFO("depth " << with_depth);
+        check_clearing<phong_shading, simd_fragments<>>(big, {{2u, 1000}, {2u, 64}});
+    }
+}
+
+TEST_CASE("a clearing draw of no triangles or outside the viewport clears the whole target", "[execution][clear]") {
+    clear_setup s;
+    mesh none = uv_sphere(1.f, 4, 6);
+    none.indices.clear();
+    for (const viewport v : {viewport{0, 0, 123, 77}, viewport{200, 200, 50, 50}, viewport{10, 10, 0, 0}}) {
+        s.view = v;
+        INFO("viewport " << v.x << " " << v.y << " " << v.width << " " << v.height);
+        for (const mesh& m : {none, uv_sphere(1.f, 8, 12)}) {
+            const auto check = [&](const padded_target& t) {
+                if (v.x == 0 && v.width > 0 && !m.indices.empty()) return; // the sphere is drawn: not all clear
+                CHECK(cleared_pixels(t) == s.width * s.height);
+                for (std::size_t i = 0; i < t.depth.size(); ++i) REQUIRE(t.depth[i] == clear_to.depth);
+            };
+            check(draw_cleared<phong_shading, simd_fragments<>>(m, s, sequential_execution{}, true));
+            check(draw_cleared<phong_shading, simd_fragments<>>(m, s, tiled_execution{2, 16}, true));
+            check(draw_cleared<gouraud_shading, scalar_fragments>(m, s, tiled_execution{3, 64}, true));
+        }
+    }
+}
+
+TEST_CASE("clear values are checked before any pixel is written", "[execution][clear][validation]") {
+    const mesh m = uv_sphere(1.f, 4, 6);
+    renderer<C, gouraud_shading, blinn_phong, lights_t, clamp_overflow, infinite_viewer, exact_math,
+             perspective_correct, depth_less, tiled_execution>
+        r(scene_lights(), {}, {}, {}, {}, {}, tiled_execution{2, 8});
+    r.options().view = {0, 0, 16, 16};
+    const float nan = std::nanf("");
+    const float inf = std::numeric_limits<float>::infinity();
+    for (const clear_values<C>& bad : {clear_values<C>{C{{nan, 0, 0}}, 1.0f}, clear_values<C>{C{{0, inf, 0}}, 1.0f},
+                                       clear_values<C>{C::zero(), 1.5f}, clear_values<C>{C::zero(), -0.25f},
+                                       clear_values<C>{C::zero(), nan}}) {
+        image<C> colour(16, 16, C::gray_level(0.5f));
+        image<float> depth(16, 16, 0.5f);
+        CHECK_THROWS_AS(r.draw({colour.view(), depth.view()}, m, material<C>{}, glm::mat4(1), glm::mat4(1), bad),
+                        invalid_parameter);
+        colour.view().for_each([](const C& c) { REQUIRE(c == C::gray_level(0.5f)); });
+        depth.view().for_each([](float d) { REQUIRE(d == 0.5f); });
+    }
+    image<C> colour(16, 16);
+    CHECK_THROWS_WITH(r.draw({colour.view(), {}}, m, material<C>{}, glm::mat4(1), glm::mat4(1),
+                             clear_values<C>{C::zero(), 2.0f}),
+                      Catch::Contains("clear depth must be in [0, 1]"));
+    CHECK_NOTHROW(r.draw({colour.view(), {}}, m, material<C>{}, glm::mat4(1), glm::mat4(1),
+                         clear_values<C>{C{{-3.0f, 1e30f, 0}}, 0.0f})); // HDR and negative colours are stored as given
 }

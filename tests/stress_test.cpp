@@ -1,4 +1,4 @@
-// Random-scene stress test: thousands of seeded random valid scenes (generated and degenerate/huge meshes, transforms, lights, materials, every interpolator and overflow policy) rendered by illum::renderer in float and double, checking guards, NaN/range rules, float-vs-double agreement, and that tiled execution and SIMD fragments reproduce the sequential scalar frame bit for bit.
+// Random-scene stress test: thousands of seeded random valid scenes (generated and degenerate/huge meshes, transforms, lights, materials, every interpolator and overflow policy) rendered by illum::renderer in float and double, checking guards, NaN/range rules, float-vs-double agreement, and that tiled execution, SIMD fragments and the tiled clearing draw reproduce the sequential scalar frame bit for bit.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -208,7 +208,9 @@ template <Colour C>
 C unwritten_colour() { return C::gray_level(typename C::value_type(-1)); }
 constexpr float guard_depth = -2.5f;
 
-template <Colour C, class Interp, class Overflow, class Exec, class Fragments>
+/// Render with renderer::draw, or (Clearing) with the clearing draw over a target that holds
+/// stale values, its clear values the ones the plain render starts from: the frames must match.
+template <Colour C, class Interp, class Overflow, class Exec, class Fragments, bool Clearing = false>
 frame<C> render(const scene_desc& s) {
     const light_lists<C> lists(s);
     const auto lights = std::tuple{std::span(lists.ambient), std::span(lists.directional), std::span(lists.point),
@@ -231,15 +233,18 @@ frame<C> render(const scene_desc& s) {
     f.depth.assign(total, guard_depth);
     for (int y = 0; y < s.height; ++y)
         for (int x = 0; x < s.width; ++x) {
-            f.colour[f.index(x, y)] = unwritten_colour<C>();
-            f.depth[f.index(x, y)] = 1.f;
+            f.colour[f.index(x, y)] = Clearing ? C::gray_level(typename C::value_type(7)) : unwritten_colour<C>();
+            f.depth[f.index(x, y)] = Clearing && s.depth ? 0.25f : 1.f; // no depth view: not cleared
         }
     const render_target<C> target{
         image_view<C>(f.colour.data() + f.index(0, 0), s.width, s.height, f.stride),
         s.depth ? image_view<float>(f.depth.data() + f.index(0, 0), s.width, s.height, f.stride) : image_view<float>()};
     const material<C> mat(rgb_of<C>(s.ka), rgb_of<C>(s.kd), rgb_of<C>(s.ks), typename C::value_type(s.shininess),
                           rgb_of<C>(s.ke));
-    r.draw(target, s.geometry, mat, s.model_view, s.projection);
+    if constexpr (Clearing)
+        r.draw(target, s.geometry, mat, s.model_view, s.projection, clear_values<C>{unwritten_colour<C>(), 1.f});
+    else
+        r.draw(target, s.geometry, mat, s.model_view, s.projection);
     f.covered.assign(total, false);
     const C marker = unwritten_colour<C>();
     for (std::size_t i = 0; i < total; ++i)
@@ -249,13 +254,13 @@ frame<C> render(const scene_desc& s) {
 }
 
 /// Renders `s` with its interpolator and overflow policy, executed by Exec with Fragments.
-template <Colour C, class Exec = sequential_execution, class Fragments = scalar_fragments>
+template <Colour C, class Exec = sequential_execution, class Fragments = scalar_fragments, bool Clearing = false>
 frame<C> render_any(const scene_desc& s) {
     const auto by_overflow = [&]<class Interp>() {
         switch (s.overflow) {
-        case 0: return render<C, Interp, clamp_overflow, Exec, Fragments>(s);
-        case 1: return render<C, Interp, keep_hdr, Exec, Fragments>(s);
-        default: return render<C, Interp, divide_by_peak, Exec, Fragments>(s);
+        case 0: return render<C, Interp, clamp_overflow, Exec, Fragments, Clearing>(s);
+        case 1: return render<C, Interp, keep_hdr, Exec, Fragments, Clearing>(s);
+        default: return render<C, Interp, divide_by_peak, Exec, Fragments, Clearing>(s);
         }
     };
     switch (s.interpolator) {
@@ -372,9 +377,14 @@ TEST_CASE("stress: thousands of random scenes in float and double", "[stress]") 
         // reproduce the sequential scalar float frame exactly (this test is built without FMA
         // contraction, where simd_fragments' lanes perform the scalar path's IEEE operations).
         if (problem.empty() && !same_frame(f, render_any<rgb_f, tiled_execution>(s))) problem = "tiled frame differs";
+        // the clearing draw (tiles cleared, drawn and streamed out by the workers) over stale pixels
+        if (problem.empty() && !same_frame(f, render_any<rgb_f, tiled_execution, scalar_fragments, true>(s)))
+            problem = "tiled clearing-draw frame differs";
         if (problem.empty() && s.interpolator == 2) {
             ++simd_compared;
             if (!same_frame(f, render_any<rgb_f, sequential_execution, simd_fragments<>>(s))) problem = "simd frame differs";
+            if (problem.empty() && !same_frame(f, render_any<rgb_f, tiled_execution, simd_fragments<>, true>(s)))
+                problem = "simd tiled clearing-draw frame differs";
         }
         if (!problem.empty() && first_problem.empty()) first_problem = "scene " + std::to_string(i) + ": " + problem;
         std::size_t frame_outliers = 0, frame_pixels = 0;

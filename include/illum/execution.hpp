@@ -6,12 +6,16 @@
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <exception>
 #include <memory>
 #include <span>
 #include <thread>
 #include <type_traits>
 #include <vector>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "error.hpp"
 #include "interpolate.hpp"
@@ -203,6 +207,116 @@ inline tile_grid make_tile_grid(const raster_context& ctx, int tile) noexcept {
             ctx.row_end, shift};
 }
 
+/// Copies `bytes` bytes from `source` to `destination` (not overlapping). On x86-64 the
+/// destination is written with non-temporal (streaming) stores, which do not read the
+/// destination's cache lines first and leave them out of the cache: a clearing draw's tiles
+/// reach the target in one pass of writes. The caller issues stream_fence() before other
+/// threads may read the destination.
+inline void stream_copy(void* destination, const void* source, std::size_t bytes) noexcept {
+#if defined(__SSE2__)
+    auto* d = static_cast<unsigned char*>(destination);
+    const auto* s = static_cast<const unsigned char*>(source);
+    const std::size_t head = std::min(bytes, (16 - reinterpret_cast<std::uintptr_t>(d) % 16) % 16);
+    std::memcpy(d, s, head);
+    std::size_t i = head;
+    for (; i + 16 <= bytes; i += 16)
+        _mm_stream_si128(reinterpret_cast<__m128i*>(d + i), _mm_loadu_si128(reinterpret_cast<const __m128i*>(s + i)));
+    std::memcpy(d + i, s + i, bytes - i);
+#else
+    std::memcpy(destination, source, bytes);
+#endif
+}
+
+/// Orders this thread's stream_copy stores before its later stores (its completion signal).
+inline void stream_fence() noexcept {
+#if defined(__SSE2__)
+    _mm_sfence();
+#endif
+}
+
+/// Upper bound of one worker's tile_store (colour and depth), bytes; larger stores (very
+/// large tiles or targets) make a clearing draw clear each tile in the target instead.
+inline constexpr std::size_t max_tile_store_bytes = std::size_t(8) << 20;
+
+/// A clearing draw's per-worker tile buffers: a tile is cleared, drawn and finished in them and
+/// then copied to the target with streaming stores, so the target's pixels are written once and
+/// never read (a clear pass and a draw would write them, read them back and write them again).
+/// Layout: `rows` x S pixels (S = the grid's tile size), pixel (x, y) of the target at index
+/// y * S + x. The rasterizer addresses a target as row(y) + x, so `target()` is an image_view
+/// of stride S over the whole array: a tile's rows [y0, y0 + h) are then the consecutive runs
+/// [y * S + x0, y * S + x0 + w), all inside the array (indices below (rows_end - 1) * S +
+/// columns_end), and pixel arithmetic never leaves it. Only the current tile's runs are
+/// touched, so it stays in the core's cache.
+template <Colour C>
+class tile_store {
+public:
+    /// Pixels of a store for a tile grid (tile size, last column and row end of the scissor).
+    static std::size_t pixels_for(const tile_grid& grid) noexcept {
+        return std::size_t(grid.y1 - 1) * std::size_t(grid.size) + std::size_t(grid.x1);
+    }
+    /// Whether a store for `grid` stays within max_tile_store_bytes.
+    static bool fits(const tile_grid& grid, bool depth) noexcept {
+        const std::size_t per_pixel = sizeof(C) + (depth ? sizeof(float) : 0);
+        return pixels_for(grid) <= max_tile_store_bytes / per_pixel;
+    }
+
+    tile_store(const tile_grid& grid, bool depth)
+        : size_(grid.size), rows_(int((pixels_for(grid) + std::size_t(grid.size) - 1) / std::size_t(grid.size))),
+          colour_(new C[std::size_t(rows_) * std::size_t(size_)]),
+          depth_(depth ? new float[std::size_t(rows_) * std::size_t(size_)] : nullptr) {}
+
+    /// The buffers as a render target (see the layout above; only the current tile's pixels
+    /// hold values).
+    render_target<C> target() const noexcept {
+        render_target<C> t{image_view<C>(colour_.get(), size_, rows_, size_), {}};
+        if (depth_) t.depth = image_view<float>(depth_.get(), size_, rows_, size_);
+        return t;
+    }
+
+    /// Sets tile [x0, x1) x [y0, y1) to the clear values (the runs between its rows too).
+    void clear(const clear_values<C>& values, int x0, int x1, int y0, int y1) const noexcept {
+        const std::size_t first = index(x0, y0), count = index(x1, y1 - 1) - first;
+        fill_run(colour_.get() + first, count, values.colour);
+        if (depth_) fill_run(depth_.get() + first, count, values.depth);
+    }
+
+    /// Copies tile [x0, x1) x [y0, y1) to the same pixels of `destination` (stream_copy).
+    void write_back(const render_target<C>& destination, int x0, int x1, int y0, int y1) const noexcept {
+        const std::size_t n = std::size_t(x1 - x0);
+        for (int y = y0; y < y1; ++y) {
+            stream_copy(destination.colour.row(y) + x0, colour_.get() + index(x0, y), n * sizeof(C));
+            if (depth_) stream_copy(destination.depth.row(y) + x0, depth_.get() + index(x0, y), n * sizeof(float));
+        }
+    }
+
+private:
+    std::size_t index(int x, int y) const noexcept { return std::size_t(y) * std::size_t(size_) + std::size_t(x); }
+    int size_, rows_;
+    std::unique_ptr<C[]> colour_;
+    std::unique_ptr<float[]> depth_;
+};
+
+/// Clears the pixels of `target` outside ctx's scissor rectangle (all of them when it is
+/// empty), rows split over `threads`; nothing to do, and no thread started, when the scissor
+/// is the whole target.
+template <Colour C>
+void clear_outside_scissor(unsigned threads, const render_target<C>& target, const clear_values<C>& values,
+                           const raster_context& ctx) {
+    const int width = target.colour.width(), height = target.colour.height();
+    const bool empty = ctx.column_begin >= ctx.column_end || ctx.row_begin >= ctx.row_end;
+    if (!empty && ctx.column_begin == 0 && ctx.column_end == width && ctx.row_begin == 0 && ctx.row_end == height)
+        return;
+    parallel_for(threads, std::size_t(height), [&](std::size_t r) {
+        const int y = int(r);
+        if (empty || y < ctx.row_begin || y >= ctx.row_end) {
+            clear_rectangle(target, values, 0, width, y, y + 1);
+        } else {
+            clear_rectangle(target, values, 0, ctx.column_begin, y, y + 1);
+            clear_rectangle(target, values, ctx.column_end, width, y, y + 1);
+        }
+    });
+}
+
 /// Calls program.finish(overflow) when the program has one (queued fragments), else nothing.
 template <class Program, class Overflow>
 void finish_program(const Program& program, const Overflow& overflow) noexcept {
@@ -213,16 +327,24 @@ void finish_program(const Program& program, const Overflow& overflow) noexcept {
 /// the classification's per-vertex part, prepare_vertex, is computed once per vertex).
 /// `prepare(program, t)` sets per-triangle state of a worker's copy of `program` before
 /// triangle t (0-based) is drawn, e.g. the renderer's face normal. Same result as calling
-/// raster_one for every triangle in order with the full scissor.
+/// raster_one for every triangle in order with the full scissor. With `clear` (not null) it is
+/// a clearing draw: the same pixels as clear_rectangle over the whole target and then the draw.
+/// Pixels outside the scissor are cleared first (clear_outside_scissor); every tile, with or
+/// without triangles, is cleared by the worker that takes it: in that worker's tile_store when
+/// the store fits (drawn there, its queued fragments finished, then streamed to the target),
+/// else in the target itself, just before its triangles.
 template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Prepare, class Overflow>
 void draw_tiled(unsigned threads, int tile, const Program& program, const Prepare& prepare,
                 const raster_context& ctx, std::span<const clip_vertex<typename Program::varying>> vertices,
                 std::span<const std::uint32_t> indices, int provoking_slot,
-                const render_target<typename Program::colour_type>& target, const Overflow& overflow) {
+                const render_target<typename Program::colour_type>& target, const Overflow& overflow,
+                const clear_values<typename Program::colour_type>* clear = nullptr) {
+    using C = typename Program::colour_type;
+    if (clear) clear_outside_scissor(threads, target, *clear, ctx);
     if (ctx.column_begin >= ctx.column_end || ctx.row_begin >= ctx.row_end) return;
     const tile_grid grid = make_tile_grid(ctx, tile);
     const std::size_t triangles = indices.size() / 3;
-    if (triangles == 0) return;
+    if (triangles == 0 && !clear) return;
     // phase 2a: every vertex's part of the classification, once (a vertex is shared by
     // several triangles and their tiles); buffers that are fully written are not zeroed first
     const std::unique_ptr<prepared_vertex[]> prepared(new prepared_vertex[vertices.size()]);
@@ -284,18 +406,27 @@ void draw_tiled(unsigned threads, int tile, const Program& program, const Prepar
     // phase 3: workers take tiles
     std::atomic<std::size_t> next{0};
     const unsigned workers = unsigned(std::min<std::size_t>(threads, tiles));
+    const bool stored = clear && tile_store<C>::fits(grid, !target.depth.empty());
     run_workers(workers, [&](unsigned) {
         Program local = program;
+        const std::unique_ptr<tile_store<C>> store(stored ? new tile_store<C>(grid, !target.depth.empty()) : nullptr);
+        const render_target<C> drawn = store ? store->target() : target;
         for (;;) {
             const std::size_t k = next.fetch_add(1, std::memory_order_relaxed);
             if (k >= tiles) break;
-            if (start[k] == start[k + 1]) continue;
+            if (!clear && start[k] == start[k + 1]) continue;
             const int tx = int(k % std::size_t(grid.columns)), ty = int(k / std::size_t(grid.columns));
             raster_context scissored = ctx;
             scissored.column_begin = grid.x0 + tx * grid.size;
             scissored.column_end = std::min(scissored.column_begin + grid.size, grid.x1);
             scissored.row_begin = grid.y0 + ty * grid.size;
             scissored.row_end = std::min(scissored.row_begin + grid.size, grid.y1);
+            const int x0 = scissored.column_begin, x1 = scissored.column_end;
+            const int y0 = scissored.row_begin, y1 = scissored.row_end;
+            if (store)
+                store->clear(*clear, x0, x1, y0, y1);
+            else if (clear)
+                clear_rectangle(target, *clear, x0, x1, y0, y1);
             for (std::size_t i = start[k]; i < start[k + 1]; ++i) {
                 const std::size_t t = binned[i];
                 prepare(local, t);
@@ -303,10 +434,15 @@ void draw_tiled(unsigned threads, int tile, const Program& program, const Prepar
                 corners_of(t, corners);
                 raster_prepared<Depth, Interp, HasDepth>(local, scissored, vertices[indices[3 * t]],
                                                          vertices[indices[3 * t + 1]], vertices[indices[3 * t + 2]],
-                                                         corners, provoking_slot, target, overflow);
+                                                         corners, provoking_slot, drawn, overflow);
+            }
+            if (store) { // queued fragments point into the store: shade them before it moves on
+                finish_program(local, overflow);
+                store->write_back(target, x0, x1, y0, y1);
             }
         }
         finish_program(local, overflow);
+        stream_fence(); // the write-backs before the join that publishes them
     });
 }
 

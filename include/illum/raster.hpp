@@ -1,11 +1,13 @@
 // The triangle rasterizer: homogeneous clipping, GL viewport transform, fixed-point edge functions with a top-left fill rule, depth-test and interpolation policies.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <span>
 #include <type_traits>
 
@@ -58,6 +60,16 @@ template <Colour C>
 struct render_target {
     image_view<C> colour;
     image_view<float> depth;
+};
+
+/// What a clearing draw (renderer::draw with clear values) sets every pixel of its target to
+/// before it draws, as glClear of the colour and depth buffers with glClearColor and
+/// glClearDepth: the colour as given (every channel finite), the depth (in [0, 1]) where the
+/// target has a depth view. Checked by the draw before any pixel is written.
+template <Colour C>
+struct clear_values {
+    C colour = C::zero();
+    float depth = 1.0f;
 };
 
 /// A per-vertex value interpolated across a triangle: trivially copyable, default
@@ -206,6 +218,46 @@ template <Colour C>
 void validate_target(const render_target<C>& t, const char* where) {
     require(t.depth.empty() || (t.depth.width() == t.colour.width() && t.depth.height() == t.colour.height()),
             where, "target depth view must be empty or the size of the colour view");
+}
+
+template <Colour C>
+void validate_clear(const clear_values<C>& clear, const char* where) {
+    for (std::size_t i = 0; i < C::channels; ++i)
+        require(is_finite(clear.colour[i]), where, "clear colour channels must be finite");
+    require(clear.depth >= 0.0f && clear.depth <= 1.0f, where, "clear depth must be in [0, 1] (and not NaN)");
+}
+
+/// Sets `count` consecutive pixels from `first` to `value`: a run of 16 copies is copied whole,
+/// then doubled (a fill of e.g. 12-byte rgb_f pixels from a runtime value is otherwise a store
+/// loop per pixel that reloads the value, which may alias the destination).
+template <class P>
+void fill_run(P* first, std::size_t count, const P& value) noexcept {
+    static_assert(std::is_trivially_copyable_v<P>);
+    constexpr std::size_t block = 16;
+    if (count < block) {
+        for (std::size_t i = 0; i < count; ++i) std::memcpy(static_cast<void*>(first + i), &value, sizeof(P));
+        return;
+    }
+    for (std::size_t i = 0; i < block; ++i) std::memcpy(static_cast<void*>(first + i), &value, sizeof(P));
+    std::size_t done = block;
+    while (done < count) { // first[0, done) holds the value: copy it onwards, doubling
+        const std::size_t n = std::min(done, count - done);
+        std::memcpy(static_cast<void*>(first + done), first, n * sizeof(P));
+        done += n;
+    }
+}
+
+/// Sets the pixels [column_begin, column_end) x [row_begin, row_end) of `target` (colour, and
+/// depth when it has a depth view) to `clear`'s values. The rectangle lies inside the target.
+template <Colour C>
+void clear_rectangle(const render_target<C>& target, const clear_values<C>& clear, int column_begin, int column_end,
+                     int row_begin, int row_end) noexcept {
+    if (column_end <= column_begin) return;
+    const std::size_t n = std::size_t(column_end - column_begin);
+    for (int y = row_begin; y < row_end; ++y) {
+        fill_run(target.colour.row(y) + column_begin, n, clear.colour);
+        if (!target.depth.empty()) fill_run(target.depth.row(y) + column_begin, n, clear.depth);
+    }
 }
 
 inline raster_context make_context(const raster_options& o, int target_width, int target_height) {

@@ -113,6 +113,29 @@ public:
     /// lacks, a matrix is not finite or model_view's 3x3 is singular, or the options are bad.
     void draw(render_target<C> target, const mesh& m, const material<C>& mat, const glm::mat4& model_view,
               const glm::mat4& projection) const {
+        draw_impl(target, m, mat, model_view, projection, nullptr);
+    }
+
+    /// A clearing draw, as glClear of colour and depth followed by the draw: the same pixels as
+    /// setting every pixel of `target` to `clear` (its depth where the target has a depth
+    /// view) and then draw(target, m, mat, model_view, projection). With tiled_execution each
+    /// worker clears, draws and finishes a tile in its own cache-sized buffer and streams it to
+    /// the target, so the target is written once and never read (llvmpipe bins glClear into
+    /// its tiles likewise). Throws what draw() throws, and invalid_parameter when a clear colour
+    /// channel is not finite or the clear depth is outside [0, 1], before any pixel is written.
+    void draw(render_target<C> target, const mesh& m, const material<C>& mat, const glm::mat4& model_view,
+              const glm::mat4& projection, const clear_values<C>& clear) const {
+        detail::validate_clear(clear, "renderer::draw");
+        draw_impl(target, m, mat, model_view, projection, &clear);
+    }
+
+    /// The overflow policy's frame pass (e.g. divide_by_peak), after the frame's draws.
+    void resolve(render_target<C> target) const { overflow_.resolve(target.colour); }
+
+private:
+    /// draw(); a clearing draw when `clear` is not null (its values already checked).
+    void draw_impl(render_target<C> target, const mesh& m, const material<C>& mat, const glm::mat4& model_view,
+                   const glm::mat4& projection, const clear_values<C>* clear) const {
         m.validate();
         detail::require(!uses_vertex_normals_v<Interp> || m.normals.size() == m.positions.size(), "renderer::draw",
                         "this shading model needs one normal per position (mesh.normals is empty)");
@@ -125,7 +148,16 @@ public:
         detail::validate_options(options_, target.colour.width(), target.colour.height(), "renderer::draw");
         detail::validate_target(target, "renderer::draw");
         detail::validate_execution(execution_, "renderer::draw");
-        if (target.colour.empty() || m.indices.empty()) return;
+        if (target.colour.empty()) return;
+        if (m.indices.empty()) { // nothing to draw: at most the clear, rows split over the threads
+            if (clear)
+                detail::parallel_for(Exec::tiled ? execution_.thread_count() : 1u,
+                                     std::size_t(target.colour.height()), [&](std::size_t y) {
+                                         detail::clear_rectangle(target, *clear, 0, target.colour.width(), int(y),
+                                                                 int(y) + 1);
+                                     });
+            return;
+        }
 
         const shader_type shader = make_shader(mat, lights_, model_, viewer_, math_);
         const glm::mat3 normal_matrix = glm::transpose(glm::inverse(upper));
@@ -189,9 +221,10 @@ public:
                 detail::draw_tiled<Depth, ScreenInterpolation, HasDepth>(
                     execution_.thread_count(), execution_.tile_size(), program, prepare, ctx,
                     std::span<const clip_vertex<varying_type>>(vertices), std::span<const std::uint32_t>(m.indices),
-                    provoking_slot_v<Interp>, target, overflow_);
+                    provoking_slot_v<Interp>, target, overflow_, clear);
                 return;
             }
+            if (clear) detail::clear_rectangle(target, *clear, 0, target.colour.width(), 0, target.colour.height());
             for (std::size_t t = 0; t + 2 < m.indices.size(); t += 3) {
                 const std::uint32_t i0 = m.indices[t], i1 = m.indices[t + 1], i2 = m.indices[t + 2];
                 if constexpr (uses_face_normal_v<Interp>)
@@ -210,10 +243,6 @@ public:
             run.template operator()<true>();
     }
 
-    /// The overflow policy's frame pass (e.g. divide_by_peak), after the frame's draws.
-    void resolve(render_target<C> target) const { overflow_.resolve(target.colour); }
-
-private:
     Lights lights_;
     [[no_unique_address]] Model model_;
     [[no_unique_address]] ViewerT viewer_;

@@ -206,13 +206,16 @@ void check_target(const guarded_target<C>& t, range_rule rule, const char* where
 
 template <class Lights, class Interp, class Overflow, class Depth, class Fragments, class Exec, Colour C>
 bool draw_once(const Lights& lights, const draw_input& d, const material<C>& mat, Exec exec,
-               guarded_target<C>& t) {
+               guarded_target<C>& t, const clear_values<C>* clear = nullptr) {
     renderer<C, Interp, blinn_phong, Lights, Overflow, infinite_viewer, exact_math, perspective_correct, Depth,
              Exec, Fragments>
         r(lights, blinn_phong{}, infinite_viewer{}, exact_math{}, Overflow{}, Interp{}, exec);
     r.options() = d.options;
     try {
-        r.draw(t.target(), d.geometry, mat, d.model_view, d.projection);
+        if (clear)
+            r.draw(t.target(), d.geometry, mat, d.model_view, d.projection, *clear);
+        else
+            r.draw(t.target(), d.geometry, mat, d.model_view, d.projection);
     } catch (const invalid_parameter&) {
         return false; // rejected before any pixel was written (checked by the guards + compare)
     }
@@ -261,6 +264,19 @@ void render(const fuzz::fuzz_scene<C>& scene, const draw_input& d, range_rule ru
                                                                             tiled_execution{2, d.tile}, tiled))
         fuzz::violation("tiled draw rejected what sequential accepted", where, 0, 0, 0);
     compare_bits(sequential, tiled, "tiled image differs from sequential", where);
+    // the clearing draw (tiles cleared, drawn and streamed out by the workers) over stale
+    // pixels, clearing to the values the other targets start from
+    guarded_target<C> cleared(d);
+    for (int y = 0; y < cleared.height; ++y)
+        for (int x = 0; x < cleared.width; ++x) {
+            cleared.colour[cleared.index(x, y)] = C::gray_level(typename C::value_type(3));
+            if (d.depth) cleared.depth[cleared.index(x, y)] = 0.125f;
+        }
+    const clear_values<C> clear_to{C::zero(), d.clear_depth};
+    if (!draw_once<lights_type, Interp, Overflow, Depth, scalar_fragments>(lights, d, scene.surface,
+                                                                            tiled_execution{2, d.tile}, cleared, &clear_to))
+        fuzz::violation("tiled clearing draw rejected what sequential accepted", where, 0, 0, 0);
+    compare_bits(sequential, cleared, "tiled clearing draw differs from sequential", where);
     if constexpr (simd_batches<C, Interp>) {
         guarded_target<C> batched(d);
         if (!draw_once<lights_type, Interp, Overflow, Depth, simd_fragments<>>(lights, d, scene.surface,
