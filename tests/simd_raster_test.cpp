@@ -9,6 +9,7 @@
 
 #include "simd_test_lights.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <iterator>
@@ -159,6 +160,81 @@ TEST_CASE("SIMD fragments equal scalar fragments: Gouraud and flat", "[simd_rast
     compare_paths<gouraud_shading>(every_light_kind());
     compare_paths<flat_shading<>>(every_light_kind());
     compare_paths<flat_shading<flat_normal::face_normal>>(every_light_kind());
+}
+
+namespace {
+/// Gouraud or flat on a sphere and a soup under bright lights (channels well above 1), with
+/// overflow policy O, fragments F and execution E: the colour lanes' overflow maps and stores.
+template <class Interp, class F, class O, class E = sequential_execution>
+frame render_overflow(const mesh& m, O overflow, E exec = {}) {
+    const int width = 97, height = 61;
+    const auto lights = std::tuple{ambient_light<C>{C::gray_level(0.3f)},
+                                   directional_light<C>{{1, 1, 2}, C{{2.5f, 1.5f, 0.9f}}},
+                                   point_light<C>{{-1, 2, 1}, C{{0.4f, 3.0f, 1.2f}}, attenuation{1, 0.1f, 0}}};
+    renderer<C, Interp, blinn_phong, std::remove_const_t<decltype(lights)>, O, infinite_viewer, exact_math,
+             perspective_correct, depth_less, E, F>
+        r(lights, {}, {}, {}, overflow, {}, exec);
+    r.options().view = {0, 0, width, height};
+    r.options().cull = cull_mode::back;
+    frame f{image<C>(width, height, C{{0.25f, 0.5f, 0.75f}}), image<float>(width, height, 1.0f)};
+    const glm::mat4 model_view = glm::translate(glm::mat4(1), glm::vec3(0.1f, -0.05f, -3.0f));
+    const glm::mat4 projection = glm::perspective(glm::radians(50.0f), float(width) / float(height), 0.5f, 10.0f);
+    const material<C> mat(C::gray_level(0.4f), C{{0.9f, 0.8f, 0.7f}}, C::gray_level(0.8f), 12.0f);
+    r.draw({f.colour.view(), f.depth.view()}, m, mat, model_view, projection);
+    return f;
+}
+
+template <class Interp, class O>
+void compare_overflow(O overflow, float above) {
+    const std::vector<mesh> meshes = {uv_sphere(1.f, 14, 22), triangle_soup(9, 70)};
+    for (std::size_t mi = 0; mi < meshes.size(); ++mi) {
+        INFO("mesh " << mi);
+        const frame reference = render_overflow<Interp, scalar_fragments>(meshes[mi], overflow);
+        REQUIRE(changed_pixels(reference) > 500);
+        // the policy is exercised: channels reach `above` (beyond 1 for HDR, the clamp level otherwise)
+        float top = 0;
+        reference.colour.view().for_each([&](const C& c) { top = std::max({top, c[0], c[1], c[2]}); });
+        CHECK(top >= above);
+        // the native batch: 16 lanes with AVX-512 take the lane store (other batches and tiling
+        // are compared by the cases above)
+        CHECK(same_bits(reference, render_overflow<Interp, simd_fragments<>>(meshes[mi], overflow)));
+    }
+}
+} // namespace
+
+TEST_CASE("SIMD colour fragments store what the scalar path stores under every overflow policy",
+          "[simd_raster][overflow]") {
+    compare_overflow<gouraud_shading>(keep_hdr{}, 2.0f);
+    compare_overflow<flat_shading<>>(keep_hdr{}, 2.0f);
+    compare_overflow<gouraud_shading>(clamp_overflow{0.6f}, 0.6f);
+    compare_overflow<flat_shading<>>(clamp_overflow{0.6f}, 0.6f);
+    compare_overflow<gouraud_shading>(divide_by_peak{}, 0.99f);
+    compare_overflow<flat_shading<>>(divide_by_peak{}, 0.99f);
+}
+
+TEST_CASE("the RGB lane store writes exactly the passing lanes, interleaved", "[simd_raster]") {
+    // With AVX-512, BMI2 and 16 native lanes store_rgb_lanes packs r, g, b into pixels; elsewhere
+    // it declines (returns false) and writes nothing, and colour_batch_fill stores lane by lane.
+    const batch_f r([](auto i) { return float(i) + 0.25f; }), g([](auto i) { return float(i) * 2.0f; }),
+        b([](auto i) { return -float(i); });
+    for (const unsigned keep : {0xffffu, 0x0001u, 0x8000u, 0xa5c3u, 0x7ffeu}) {
+        C pixels[18];
+        for (C& p : pixels) p = C::gray_level(99.0f);
+        batch_f::mask_type pass(false);
+        for (std::size_t i = 0; i < batch_f::size(); ++i) pass[i] = (keep >> i) & 1u;
+        const bool stored = detail::store_rgb_lanes(&pixels[1], r, g, b, pass);
+#if defined(__AVX512F__) && defined(__BMI2__)
+        CHECK(stored == (batch_f::size() == 16));
+#endif
+        INFO("keep " << keep);
+        CHECK(pixels[0] == C::gray_level(99.0f)); // neighbours untouched
+        CHECK(pixels[17] == C::gray_level(99.0f));
+        for (std::size_t i = 0; i < 16; ++i) {
+            const bool written = stored && i < batch_f::size() && ((keep >> i) & 1u);
+            const C expected = written ? C{{float(i) + 0.25f, float(i) * 2.0f, -float(i)}} : C::gray_level(99.0f);
+            CHECK(pixels[1 + i] == expected);
+        }
+    }
 }
 
 TEST_CASE("the fragment queue stores in push order and flushes partial batches", "[simd_raster]") {

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <experimental/simd>
 #include <type_traits>
 #if defined(__AVX512F__)
@@ -366,12 +367,97 @@ struct batched_phong_program : interpolator_program<phong_shading, Shader> {
     }
 };
 
+/// How a batched_colour_program's fragment() makes a pixel's colour, for the lane stores of
+/// colour_batch_fill: `interpolated` = the interpolated varying (Gouraud), `triangle` = the
+/// triangle state (flat at a provoking vertex: the provoking vertex's colour), `unknown` =
+/// call fragment() per lane (user interpolators).
+enum class colour_fragment { unknown, interpolated, triangle };
+template <class I>
+inline constexpr colour_fragment colour_fragment_of = colour_fragment::unknown;
+template <>
+inline constexpr colour_fragment colour_fragment_of<gouraud_shading> = colour_fragment::interpolated;
+template <>
+inline constexpr colour_fragment colour_fragment_of<flat_shading<flat_normal::last_vertex>> = colour_fragment::triangle;
+template <>
+inline constexpr colour_fragment colour_fragment_of<flat_shading<flat_normal::first_vertex>> = colour_fragment::triangle;
+
+/// Lane-wise Overflow::map of one lit channel for the built-in per-pixel policies (the same
+/// comparisons and choices per lane, NaN included); others have none and store lane by lane.
+template <class Overflow>
+struct overflow_lanes;
+template <>
+struct overflow_lanes<keep_hdr> {
+    template <class B>
+    static B map(const keep_hdr&, const B& c) noexcept { return c; }
+};
+template <>
+struct overflow_lanes<clamp_overflow> {
+    template <class B>
+    static B map(const clamp_overflow& o, const B& c) noexcept {
+        const B top(o.maximum), zero(0.0f);
+        return select(c > zero, select(c < top, c, top), zero); // c > 0 ? (c < top ? c : top) : 0
+    }
+};
+template <>
+struct overflow_lanes<divide_by_peak> {
+    template <class B>
+    static B map(const divide_by_peak&, const B& c) noexcept {
+        const B zero(0.0f), largest(std::numeric_limits<float>::max());
+        return select(c >= zero && c <= largest, c, zero);
+    }
+};
+
+/// Stores the lanes of `pass` of an RGB float colour (channels r, g, b in lanes) to pixel + i,
+/// when the target has AVX-512 and BMI2 and B is 16 native lanes: the channels interleaved into
+/// three 16-float vectors (r0 g0 b0 r1 ...) by two-source permutes, stored under the pass mask
+/// widened to three bits a lane; returns false (nothing stored) elsewhere.
+template <class B, class Pixel>
+bool store_rgb_lanes(Pixel* pixel, const B& r, const B& g, const B& b, const typename B::mask_type& pass) noexcept {
+#if defined(__AVX512F__) && defined(__BMI2__)
+    if constexpr (B::size() == 16 && sizeof(Pixel) == 3 * sizeof(float) && requires(const B& v, const typename B::mask_type& m) {
+                      static_cast<__m512>(v);
+                      static_cast<__mmask16>(std::experimental::__data(m));
+                  }) {
+        // output float p = 16 o + j is channel p % 3 of lane p / 3; first: r of the lane, or g
+        // (16 + lane) for channel 1; second: keep element j, or b (16 + lane) for channel 2
+        alignas(64) static constexpr auto tables = [] {
+            std::array<std::array<std::int32_t, 16>, 6> t{};
+            for (int o = 0; o < 3; ++o)
+                for (int j = 0; j < 16; ++j) {
+                    const int p = 16 * o + j, lane = p / 3, channel = p % 3;
+                    t[std::size_t(2 * o)][std::size_t(j)] = channel == 1 ? 16 + lane : lane;
+                    t[std::size_t(2 * o + 1)][std::size_t(j)] = channel == 2 ? 16 + lane : j;
+                }
+            return t;
+        }();
+        const auto first = [](int o) { return _mm512_load_si512(tables[std::size_t(2 * o)].data()); };
+        const auto second = [](int o) { return _mm512_load_si512(tables[std::size_t(2 * o + 1)].data()); };
+        const __m512 vr = static_cast<__m512>(r), vg = static_cast<__m512>(g), vb = static_cast<__m512>(b);
+        const unsigned keep = static_cast<__mmask16>(std::experimental::__data(pass));
+        const std::uint64_t wide = _pdep_u64(keep, 0x249249249249ull) * 7u; // bit i -> bits 3i .. 3i + 2
+        float* out = reinterpret_cast<float*>(pixel);
+        for (int o = 0; o < 3; ++o) {
+            const __m512 rg = _mm512_permutex2var_ps(vr, first(o), vg);
+            const __m512 rgb = _mm512_permutex2var_ps(rg, second(o), vb);
+            _mm512_mask_storeu_ps(out + 16 * o, static_cast<__mmask16>(wide >> (16 * o)), rgb);
+        }
+        return true;
+    }
+#endif
+    (void)pixel, (void)r, (void)g, (void)b, (void)pass;
+    return false;
+}
+
 /// The fill of batched_colour_program: programs whose varying is a float colour (Gouraud's
 /// lit vertex colours; flat's, of which fragment() keeps the provoking one). With walk_lanes
 /// where it applies, the varying v0 * w0 + v1 * w1 + v2 * w2 is interpolated channel by channel
 /// in lanes (basic_color's operations, in its order), and each passing lane stores
 /// overflow.map(program.fragment(state, its colour)); elsewhere for_each_fragment through
-/// fill_triangle. Either way the pixels get exactly fill_triangle's values.
+/// fill_triangle. Either way the pixels get exactly fill_triangle's values. For RGB float
+/// pixels of Gouraud or provoking-vertex flat (colour_fragment_of) under a built-in per-pixel
+/// overflow policy (overflow_lanes), the colour (flat: the triangle's, not interpolated) is
+/// mapped in lanes and stored by store_rgb_lanes where the ISA has it (measured: Gouraud 20k
+/// 1 light 6.44 -> 5.44 ms, flat 20k 8 lights 6.22 -> 5.13 ms at 1 thread, medians of 8).
 struct colour_batch_fill {
     template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Overflow>
     static void fill(const Program& program, const typename Program::triangle_state& state,
@@ -394,6 +480,21 @@ struct colour_batch_fill {
                 walk_lanes<B, Depth, Interp, HasDepth>(
                     ctx, walk, tri, target,
                     [&](Pixel* pixel, const typename B::mask_type& pass, const std::array<B, 3>& w) {
+                        constexpr colour_fragment kind = colour_fragment_of<typename Program::interpolator_type>;
+                        if constexpr (kind != colour_fragment::unknown && channels == 3 && V::lit_channels == 3 &&
+                                      std::is_same_v<Pixel, V> && requires(const Overflow& o, const B& c) {
+                                          overflow_lanes<Overflow>::map(o, c);
+                                      }) {
+                            B c[3];
+                            for (std::size_t ch = 0; ch < 3; ++ch) {
+                                if constexpr (kind == colour_fragment::interpolated)
+                                    c[ch] = corner[0][ch] * w[0] + corner[1][ch] * w[1] + corner[2][ch] * w[2];
+                                else
+                                    c[ch] = B(state.c[ch]);
+                                c[ch] = overflow_lanes<Overflow>::map(overflow, c[ch]);
+                            }
+                            if (store_rgb_lanes(pixel, c[0], c[1], c[2], pass)) return;
+                        }
                         // element_aligned: rows of a B of e.g. 5 lanes are not vector aligned
                         float value[channels][lanes];
                         for (std::size_t ch = 0; ch < channels; ++ch)
@@ -419,6 +520,7 @@ template <class I, class Shader, class B>
 struct batched_colour_program : interpolator_program<I, Shader> {
     using batched_fill = colour_batch_fill;
     using batch = B;
+    using interpolator_type = I;
 };
 
 template <class V>
