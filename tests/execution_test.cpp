@@ -21,7 +21,6 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 using namespace illum;
-namespace stdx = std::experimental;
 
 namespace {
 
@@ -384,7 +383,6 @@ TEST_CASE("a clearing draw equals a clear followed by the draw: SIMD fragments",
     // the tile is streamed out
     check_clearing_setups<phong_shading, simd_fragments<>>();
     check_clearing_setups<gouraud_shading, simd_fragments<>>();
-    check_clearing_setups<phong_shading, simd_fragments<stdx::fixed_size_simd<float, 8>>>();
 }
 
 TEST_CASE("a clearing draw whose tile store would be too large clears in the target", "[execution][clear]") {

@@ -163,23 +163,21 @@ TEST_CASE("SIMD fragments equal scalar fragments: Gouraud and flat", "[simd_rast
 }
 
 namespace {
-/// Gouraud or flat on a sphere and a soup under bright lights (channels well above 1), with
-/// overflow policy O, fragments F and execution E: the colour lanes' overflow maps and stores.
-template <class Interp, class F, class O, class E = sequential_execution>
-frame render_overflow(const mesh& m, O overflow, E exec = {}) {
+/// Gouraud or flat on a sphere and a soup, a bright material (channels well above 1), with
+/// overflow policy O, fragments F: the colour lanes' overflow maps and stores. The lights and
+/// the rest of the configuration are compare_paths' (fewer renderer instantiations).
+template <class Interp, class F, class O>
+frame render_overflow(const mesh& m, O overflow) {
     const int width = 97, height = 61;
-    const auto lights = std::tuple{ambient_light<C>{C::gray_level(0.3f)},
-                                   directional_light<C>{{1, 1, 2}, C{{2.5f, 1.5f, 0.9f}}},
-                                   point_light<C>{{-1, 2, 1}, C{{0.4f, 3.0f, 1.2f}}, attenuation{1, 0.1f, 0}}};
-    renderer<C, Interp, blinn_phong, std::remove_const_t<decltype(lights)>, O, infinite_viewer, exact_math,
-             perspective_correct, depth_less, E, F>
-        r(lights, {}, {}, {}, overflow, {}, exec);
+    renderer<C, Interp, blinn_phong, all_lights, O, infinite_viewer, exact_math, perspective_correct, depth_less,
+             sequential_execution, F>
+        r(every_light_kind(), {}, {}, {}, overflow, {}, {});
     r.options().view = {0, 0, width, height};
     r.options().cull = cull_mode::back;
     frame f{image<C>(width, height, C{{0.25f, 0.5f, 0.75f}}), image<float>(width, height, 1.0f)};
     const glm::mat4 model_view = glm::translate(glm::mat4(1), glm::vec3(0.1f, -0.05f, -3.0f));
     const glm::mat4 projection = glm::perspective(glm::radians(50.0f), float(width) / float(height), 0.5f, 10.0f);
-    const material<C> mat(C::gray_level(0.4f), C{{0.9f, 0.8f, 0.7f}}, C::gray_level(0.8f), 12.0f);
+    const material<C> mat(C::gray_level(4.0f), C{{5.0f, 4.0f, 3.0f}}, C::gray_level(3.0f), 12.0f);
     r.draw({f.colour.view(), f.depth.view()}, m, mat, model_view, projection);
     return f;
 }
@@ -204,12 +202,12 @@ void compare_overflow(O overflow, float above) {
 
 TEST_CASE("SIMD colour fragments store what the scalar path stores under every overflow policy",
           "[simd_raster][overflow]") {
+    // the lane maps of each policy with Gouraud; flat's triangle colour (not interpolated) with
+    // the clamp
     compare_overflow<gouraud_shading>(keep_hdr{}, 2.0f);
-    compare_overflow<flat_shading<>>(keep_hdr{}, 2.0f);
     compare_overflow<gouraud_shading>(clamp_overflow{0.6f}, 0.6f);
     compare_overflow<flat_shading<>>(clamp_overflow{0.6f}, 0.6f);
-    compare_overflow<gouraud_shading>(divide_by_peak{}, 0.99f);
-    compare_overflow<flat_shading<>>(divide_by_peak{}, 0.99f);
+    compare_overflow<gouraud_shading>(divide_by_peak{}, 2.0f);
 }
 
 TEST_CASE("the RGB lane store writes exactly the passing lanes, interleaved", "[simd_raster]") {

@@ -471,9 +471,11 @@ struct colour_batch_fill {
         constexpr std::size_t lanes = B::size(), channels = V::channels;
         if constexpr (walks_in_lanes<Depth, Interp, B>) {
             const triangle_walk walk = make_triangle_walk(ctx, tri, win);
-            // a whole batch of columns: a colour fragment is cheap, so the lanes pay only on wide
-            // triangles (measured: with a quarter batch the 200k-triangle sphere was 13 % slower)
-            if (lane_walk_applies<B>(walk, tri, int(lanes))) {
+            // half a batch of columns: with the per-lane stores a whole batch was needed for the
+            // lanes to pay (a quarter batch made the 200k-triangle sphere 13 % slower); with the
+            // lane stores half a batch is 1.09-1.18x faster than a whole one on the 20k and 200k
+            // spheres (1 thread, 6 rounds) and a quarter batch no better than half
+            if (lane_walk_applies<B>(walk, tri, int(lanes / 2))) {
                 B corner[3][channels];
                 for (int j = 0; j < 3; ++j)
                     for (std::size_t ch = 0; ch < channels; ++ch) corner[j][ch] = B(vars[tri.slot[j]]->c[ch]);
