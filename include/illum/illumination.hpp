@@ -16,6 +16,7 @@
 #include <glm/vec3.hpp>
 
 #include "color.hpp"
+#include "detail/inline.hpp"
 #include "light.hpp"
 #include "material.hpp"
 #include "math.hpp"
@@ -233,9 +234,26 @@ public:
     constexpr const Math& math() const noexcept { return math_; }
 
 private:
+    /// One light's terms. For batches the whole call tree is inlined into this function
+    /// (flatten): GCC 12 left the specular term's lambda, and with it the fast pow's chain,
+    /// out of line (kernel_bench, 16 lanes, Blinn-Phong fast pow, 8 directional lights: 99 ->
+    /// 138 M points/s, 1 light 847 -> 1138 M). Not by forcing accumulate itself inline into
+    /// shade_parts: one function holding every light's pow took 4x longer to compile.
+    template <class V, class CS, class L>
+        requires BatchScalar<scalar_of<V>>
+    ILLUM_FLATTEN void accumulate(lit_color<CS>& out, const bound_light<L, C>& b, const V& p, const V& n,
+                                  const V& view, scalar_of<V> shininess) const noexcept {
+        accumulate_light(out, b, p, n, view, shininess);
+    }
     template <class V, class CS, class L>
     void accumulate(lit_color<CS>& out, const bound_light<L, C>& b, const V& p, const V& n, const V& view,
                     scalar_of<V> shininess) const noexcept {
+        accumulate_light(out, b, p, n, view, shininess);
+    }
+
+    template <class V, class CS, class L>
+    ILLUM_ALWAYS_INLINE void accumulate_light(lit_color<CS>& out, const bound_light<L, C>& b, const V& p, const V& n,
+                                              const V& view, scalar_of<V> shininess) const noexcept {
         using S = scalar_of<V>;
         using E = element_t<S>;
         if constexpr (!L::directional) {
@@ -252,7 +270,7 @@ private:
                 if (!any_lane<S>(S(E(0)) < n_dot_l)) return;
             if constexpr (Model::reflects_diffuse) add(out.primary, b.diffuse, inc.factor * positive_part(n_dot_l));
             if constexpr (Model::reflects_specular) {
-                const S term = [&] {
+                const S term = [&]() ILLUM_LAMBDA_INLINE {
                     if constexpr (detail::uses_bound_half<L, C, Model, ViewerT, E>)
                         return S(model_.specular_from_half(n, V(S(E(b.half.x)), S(E(b.half.y)), S(E(b.half.z))),
                                                            shininess, math_));
@@ -265,6 +283,14 @@ private:
         }
     }
 
+    /// A runtime list of one light type: for batches the loop and each light's terms in one
+    /// function, so one light's pow chain overlaps the next one's.
+    template <class V, class CS, class L>
+        requires BatchScalar<scalar_of<V>>
+    ILLUM_FLATTEN void accumulate(lit_color<CS>& out, const std::vector<bound_light<L, C>>& lights, const V& p,
+                                  const V& n, const V& view, scalar_of<V> shininess) const noexcept {
+        for (const auto& b : lights) accumulate_light(out, b, p, n, view, shininess);
+    }
     template <class V, class CS, class L>
     void accumulate(lit_color<CS>& out, const std::vector<bound_light<L, C>>& lights, const V& p, const V& n,
                     const V& view, scalar_of<V> shininess) const noexcept {
@@ -272,7 +298,7 @@ private:
     }
 
     template <class CS, class S>
-    static void add(CS& acc, const C& k, const S& weight) noexcept {
+    ILLUM_ALWAYS_INLINE static void add(CS& acc, const C& k, const S& weight) noexcept {
         using E = element_t<S>;
         for (std::size_t i = 0; i < C::lit_channels; ++i) acc[i] = acc[i] + weight * S(E(k[i]));
     }

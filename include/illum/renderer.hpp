@@ -149,13 +149,8 @@ private:
         detail::validate_target(target, "renderer::draw");
         detail::validate_execution(execution_, "renderer::draw");
         if (target.colour.empty()) return;
-        if (m.indices.empty()) { // nothing to draw: at most the clear, rows split over the threads
-            if (clear)
-                detail::parallel_for(Exec::tiled ? execution_.thread_count() : 1u,
-                                     std::size_t(target.colour.height()), [&](std::size_t y) {
-                                         detail::clear_rectangle(target, *clear, 0, target.colour.width(), int(y),
-                                                                 int(y) + 1);
-                                     });
+        if (m.indices.empty()) { // nothing to draw: at most the clear
+            if (clear) clear_target(target, *clear);
             return;
         }
 
@@ -224,7 +219,7 @@ private:
                     provoking_slot_v<Interp>, target, overflow_, clear);
                 return;
             }
-            if (clear) detail::clear_rectangle(target, *clear, 0, target.colour.width(), 0, target.colour.height());
+            if (clear) clear_target(target, *clear);
             for (std::size_t t = 0; t + 2 < m.indices.size(); t += 3) {
                 const std::uint32_t i0 = m.indices[t], i1 = m.indices[t + 1], i2 = m.indices[t + 2];
                 if constexpr (uses_face_normal_v<Interp>)
@@ -241,6 +236,14 @@ private:
             run.template operator()<false>();
         else
             run.template operator()<true>();
+    }
+
+    /// Every pixel of `target` set to `clear` (checked), rows split over the threads.
+    void clear_target(const render_target<C>& target, const clear_values<C>& clear) const {
+        detail::parallel_for(Exec::tiled ? execution_.thread_count() : 1u, std::size_t(target.colour.height()),
+                             [&](std::size_t y) {
+                                 detail::clear_rectangle(target, clear, 0, target.colour.width(), int(y), int(y) + 1);
+                             });
     }
 
     Lights lights_;

@@ -14,7 +14,10 @@ set(lane_operations
     "scalar_traits<[^\n]*>::(select|max|min|abs|sqrt|positive_part|any)\\("
     "ieee_access<[^\n]*>::(to_bits|from_bits|fma)\\("
     "fast_pow_math::(pow|log2)<" "poly_step<" "unit_clamp<" "safe_normalize<" "dot3<"
-    "::half_vector<" "::specular_from_half<" "::specular_term<" "::incident<")
+    "::half_vector<" "::specular_from_half<" "::specular_term<" "::incident<"
+    # the shader's specular term (a lambda in accumulate_light): out of line, the fast pow's
+    # chain of one light could not overlap the next light's (docs/kernels.md)
+    "::accumulate_light<[^\n]*::\\{lambda\\(\\)")
 set(out_of_line "")
 foreach(op ${lane_operations})
   string(REGEX MATCHALL "[^\n]*${op}[^\n]*" found "${symbols}")

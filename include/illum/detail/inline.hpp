@@ -6,6 +6,12 @@
 
 #if defined(__GNUC__) || defined(__clang__)
 #define ILLUM_ALWAYS_INLINE [[gnu::always_inline]] inline
+// the same for a lambda: [&]() ILLUM_LAMBDA_INLINE { ... }
+#define ILLUM_LAMBDA_INLINE __attribute__((always_inline))
+// a function into which everything it calls is inlined (the whole call tree)
+#define ILLUM_FLATTEN [[gnu::flatten]]
 #else
 #define ILLUM_ALWAYS_INLINE inline
+#define ILLUM_LAMBDA_INLINE
+#define ILLUM_FLATTEN
 #endif

@@ -479,23 +479,28 @@ struct colour_batch_fill {
                 B corner[3][channels];
                 for (int j = 0; j < 3; ++j)
                     for (std::size_t ch = 0; ch < channels; ++ch) corner[j][ch] = B(vars[tri.slot[j]]->c[ch]);
+                constexpr colour_fragment kind = colour_fragment_of<typename Program::interpolator_type>;
+                constexpr bool lane_colours = kind != colour_fragment::unknown && channels == 3 && V::lit_channels == 3 &&
+                                              std::is_same_v<Pixel, V> && requires(const Overflow& o, const B& c) {
+                                                  overflow_lanes<Overflow>::map(o, c);
+                                              };
+                // flat: the triangle's one colour, mapped once for all its pixels
+                B flat[3];
+                if constexpr (lane_colours && kind == colour_fragment::triangle)
+                    for (std::size_t ch = 0; ch < 3; ++ch) flat[ch] = overflow_lanes<Overflow>::map(overflow, B(state.c[ch]));
                 walk_lanes<B, Depth, Interp, HasDepth>(
                     ctx, walk, tri, target,
                     [&](Pixel* pixel, const typename B::mask_type& pass, const std::array<B, 3>& w) {
-                        constexpr colour_fragment kind = colour_fragment_of<typename Program::interpolator_type>;
-                        if constexpr (kind != colour_fragment::unknown && channels == 3 && V::lit_channels == 3 &&
-                                      std::is_same_v<Pixel, V> && requires(const Overflow& o, const B& c) {
-                                          overflow_lanes<Overflow>::map(o, c);
-                                      }) {
-                            B c[3];
-                            for (std::size_t ch = 0; ch < 3; ++ch) {
-                                if constexpr (kind == colour_fragment::interpolated)
-                                    c[ch] = corner[0][ch] * w[0] + corner[1][ch] * w[1] + corner[2][ch] * w[2];
-                                else
-                                    c[ch] = B(state.c[ch]);
-                                c[ch] = overflow_lanes<Overflow>::map(overflow, c[ch]);
+                        if constexpr (lane_colours) {
+                            if constexpr (kind == colour_fragment::interpolated) {
+                                B c[3];
+                                for (std::size_t ch = 0; ch < 3; ++ch)
+                                    c[ch] = overflow_lanes<Overflow>::map(
+                                        overflow, corner[0][ch] * w[0] + corner[1][ch] * w[1] + corner[2][ch] * w[2]);
+                                if (store_rgb_lanes(pixel, c[0], c[1], c[2], pass)) return;
+                            } else if (store_rgb_lanes(pixel, flat[0], flat[1], flat[2], pass)) {
+                                return;
                             }
-                            if (store_rgb_lanes(pixel, c[0], c[1], c[2], pass)) return;
                         }
                         // element_aligned: rows of a B of e.g. 5 lanes are not vector aligned
                         float value[channels][lanes];
