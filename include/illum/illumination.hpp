@@ -236,9 +236,10 @@ public:
 private:
     /// One light's terms. For batches the whole call tree is inlined into this function
     /// (flatten): GCC 12 left the specular term's lambda, and with it the fast pow's chain,
-    /// out of line (kernel_bench, 16 lanes, Blinn-Phong fast pow, 8 directional lights: 99 ->
-    /// 138 M points/s, 1 light 847 -> 1138 M). Not by forcing accumulate itself inline into
-    /// shade_parts: one function holding every light's pow took 4x longer to compile.
+    /// out of line, so one light's chain could not overlap the next one's (kernel_bench's
+    /// 16-lane Blinn-Phong fast pow kernel with 8 lights 1.4x faster, docs/kernels.md). Not by
+    /// forcing accumulate itself inline into shade_parts: one function holding every light's
+    /// pow took 4x longer to compile, and forced for scalars too it was 2.7x slower there.
     template <class V, class CS, class L>
         requires BatchScalar<scalar_of<V>>
     ILLUM_FLATTEN void accumulate(lit_color<CS>& out, const bound_light<L, C>& b, const V& p, const V& n,
