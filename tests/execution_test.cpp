@@ -6,6 +6,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstring>
@@ -14,6 +15,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -237,6 +239,47 @@ TEST_CASE("an exception in a worker reaches the caller after all workers joined"
                                         }),
                     std::runtime_error);
     CHECK(finished.load() == 3);
+}
+
+TEST_CASE("run_workers reuses the pool's helper threads across calls and grows it on demand", "[execution]") {
+    const auto helper_ids = [](unsigned workers) {
+        std::vector<std::thread::id> ids(workers);
+        detail::run_workers(workers, [&](unsigned w) { ids[w] = std::this_thread::get_id(); });
+        CHECK(ids[0] == std::this_thread::get_id()); // part 0 runs on the caller
+        for (unsigned w = 1; w < workers; ++w) CHECK(ids[w] != ids[0]);
+        return ids;
+    };
+    const auto first = helper_ids(3), second = helper_ids(3);
+    CHECK(first == second); // the same helper thread runs the same part every time
+    CHECK(detail::worker_pool::shared().size() >= 2);
+    const auto wider = helper_ids(6);
+    CHECK(detail::worker_pool::shared().size() >= 5);
+    CHECK(std::equal(first.begin() + 1, first.end(), wider.begin() + 1)); // the first helpers kept
+    for (int round = 0; round < 200; ++round) { // many short jobs: every part runs exactly once
+        std::vector<std::atomic<int>> hits(5);
+        detail::run_workers(5, [&](unsigned w) { ++hits[w]; });
+        for (const auto& h : hits) REQUIRE(h.load() == 1);
+    }
+}
+
+TEST_CASE("run_workers from inside a worker, and from two threads at once, runs every part once", "[execution]") {
+    std::vector<std::atomic<int>> hits(4 * 3);
+    detail::run_workers(4, [&](unsigned outer) { // the pool is busy: the inner calls start threads
+        detail::run_workers(3, [&](unsigned inner) { ++hits[outer * 3 + inner]; });
+    });
+    for (const auto& h : hits) CHECK(h.load() == 1);
+    // two callers: one gets the pool, the other (while it is busy) its own threads
+    std::vector<std::atomic<long>> sums(2);
+    {
+        std::jthread a([&] {
+            for (int r = 0; r < 300; ++r) detail::parallel_for(2, 1000, [&](std::size_t i) { sums[0] += long(i); });
+        });
+        std::jthread b([&] {
+            for (int r = 0; r < 300; ++r) detail::parallel_for(3, 1000, [&](std::size_t i) { sums[1] += long(i); });
+        });
+    }
+    CHECK(sums[0].load() == 300L * 999 * 1000 / 2);
+    CHECK(sums[1].load() == 300L * 999 * 1000 / 2);
 }
 
 TEST_CASE("the tile grid is coarsened so it never exceeds 2^16 tiles", "[execution]") {

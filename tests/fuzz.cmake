@@ -5,8 +5,10 @@ if(ILLUM_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(WARNING "ILLUM_BUILD_FUZZERS needs clang (libFuzzer); the fuzzers are not built with ${CMAKE_CXX_COMPILER_ID}")
   else()
+    # -gline-tables-only: file and line in the sanitizers' stack traces at half the compile time
+    # of full -g (clang 14 -O1, fuzz_raster.cpp: 252 s vs 467 s)
     set(ILLUM_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined,float-divide-by-zero -fno-sanitize-recover=all
-        -fno-omit-frame-pointer -g)
+        -fno-omit-frame-pointer -gline-tables-only)
     # illum_add_fuzzer(<name> <short> [<seconds>]): tests/fuzz/<name>.cpp, corpus tests/fuzz/corpus/<short>/,
     # ctest fuzz:<short> running for <seconds> (default 60).
     function(illum_add_fuzzer name short)

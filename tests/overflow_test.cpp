@@ -2,13 +2,16 @@
 // material adjustment with max_intensity bounds that the shader really reaches.
 #include <catch2/catch.hpp>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <tuple>
 #include <vector>
 
 #include <illum/overflow.hpp>
+#include <illum/simd.hpp>
 
 using namespace illum;
 
@@ -71,6 +74,34 @@ TEMPLATE_TEST_CASE("divide_by_peak: divides by the frame's peak only when it ove
     const T nan = std::numeric_limits<T>::quiet_NaN(), inf = std::numeric_limits<T>::infinity();
     CHECK(divide_by_peak{}.map(C{{nan, inf, T(-2), T(0.5)}}) == C{{T(0), T(0), T(0), T(0.5)}});
     CHECK(divide_by_peak{}.map(C{{T(7), T(0), T(0), T(0)}})[0] == T(7));
+}
+
+/// Overflow::map_lit on a batch of channel values gives, lane by lane, the bits map() gives each
+/// value: the rule the SIMD rasterizer applies to Gouraud and flat pixels in lanes.
+template <class Overflow>
+void check_lanes_match_map(const Overflow& overflow) {
+    namespace stdx = std::experimental;
+    using B = stdx::fixed_size_simd<float, 16>;
+    constexpr float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+    const float values[16] = {-1.0f, -0.0f, 0.0f, 1e-40f, 0.25f, 0.8f, 0.8000001f, 1.0f,
+                              1.5f,  3e38f, std::numeric_limits<float>::max(), inf, -inf, nan, -nan, 2.0f};
+    B lanes;
+    lanes.copy_from(values, stdx::element_aligned);
+    const B mapped = overflow.map_lit(lanes);
+    for (std::size_t i = 0; i < 16; ++i) {
+        INFO("lane " << i << " value " << values[i]);
+        const float expected = overflow.map(gray<float>{{values[i]}})[0];
+        CHECK(std::bit_cast<std::uint32_t>(float(mapped[i])) == std::bit_cast<std::uint32_t>(expected));
+        CHECK(std::bit_cast<std::uint32_t>(overflow.map_lit(values[i])) == std::bit_cast<std::uint32_t>(expected));
+    }
+}
+
+TEST_CASE("map_lit: the per-pixel policies' rule in lanes equals map() bit for bit", "[overflow][lanes]") {
+    check_lanes_match_map(clamp_overflow{});
+    check_lanes_match_map(clamp_overflow{0.8f});
+    check_lanes_match_map(keep_hdr{});
+    check_lanes_match_map(divide_by_peak{});
+    STATIC_REQUIRE(clamp_overflow{0.5f}.map_lit(2.0f) == 0.5f); // constexpr, as map is
 }
 
 TEMPLATE_TEST_CASE("divide_by_peak honours the image_view stride", "[overflow][peak]", float, double) {

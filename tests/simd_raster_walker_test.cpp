@@ -103,20 +103,16 @@ frame render_walk(const mesh& first, const mesh& second, const walk_setup& s) {
                      glm::rotate(glm::mat4(1), 0.6f, glm::vec3(0.3f, 1.0f, 0.1f));
         projection = glm::perspective(glm::radians(60.0f), 2.0f, 0.5f, 10.0f);
     }
-    renderer<C, Interp, blinn_phong, all_lights, clamp_overflow, infinite_viewer, exact_math, ScreenInterp,
-             depth_less, sequential_execution, Fragments>
-        setup(lights);
-    setup.options().view = s.view;
-    setup.options().rule = s.rule;
-    setup.draw(target, first, material<C>(C::gray_level(0.2f), C{{0.7f, 0.5f, 0.3f}}, C::gray_level(0.6f), 24.0f),
-               model_view, projection);
-    renderer<C, Interp, blinn_phong, all_lights, clamp_overflow, infinite_viewer, exact_math, ScreenInterp,
-             Depth, sequential_execution, Fragments>
-        r(lights);
-    r.options().view = s.view;
-    r.options().rule = s.rule;
-    r.draw(target, second, material<C>(C::gray_level(0.1f), C{{0.2f, 0.6f, 0.8f}}, C::gray_level(0.9f), 8.0f),
-           model_view, projection);
+    const auto pass = [&]<class PassDepth>(PassDepth, const mesh& m, const material<C>& mat) {
+        renderer<C, Interp, blinn_phong, all_lights, clamp_overflow, infinite_viewer, exact_math, ScreenInterp,
+                 PassDepth, sequential_execution, Fragments>
+            r(lights);
+        r.options().view = s.view;
+        r.options().rule = s.rule;
+        r.draw(target, m, mat, model_view, projection);
+    };
+    pass(depth_less{}, first, material<C>(C::gray_level(0.2f), C{{0.7f, 0.5f, 0.3f}}, C::gray_level(0.6f), 24.0f));
+    pass(Depth{}, second, material<C>(C::gray_level(0.1f), C{{0.2f, 0.6f, 0.8f}}, C::gray_level(0.9f), 8.0f));
     return f;
 }
 

@@ -17,6 +17,7 @@
 #include <emmintrin.h>
 #endif
 
+#include "detail/worker_pool.hpp"
 #include "error.hpp"
 #include "interpolate.hpp"
 #include "raster.hpp"
@@ -61,7 +62,10 @@ struct sequential_execution {
 /// Rules (checked by the draw, invalid_parameter otherwise): 1 <= threads <= 1024,
 /// 1 <= tile <= 2^16. A tile grid over 2^16 tiles is coarsened (larger tiles; the image is
 /// unaffected). Per-triangle setup (e.g. flat shading's evaluation) runs once per tile the
-/// triangle touches.
+/// triangle touches. The threads are the calling one and `threads` - 1 helpers of a
+/// process-wide pool (detail::worker_pool), started by the first draw that needs them and
+/// reused by every later phase and draw; concurrent draws from several threads are allowed
+/// (one at a time uses the pool, the others start threads of their own).
 struct tiled_execution {
     static constexpr bool tiled = true;
     unsigned threads = detail::default_thread_count();
@@ -119,8 +123,10 @@ inline std::pair<std::size_t, std::size_t> chunk(std::size_t n, unsigned parts, 
 }
 
 /// Runs body(worker) for worker = 0 .. workers - 1, worker 0 on the calling thread, the rest
-/// on new threads, and joins them all. The first exception thrown by a body is rethrown
-/// after every worker has finished.
+/// on the helper threads of worker_pool::shared() (started once, reused by every phase of every
+/// draw), and returns when all have finished. When the pool is busy (a draw on another thread,
+/// or a call from inside a body) the helpers are new threads, joined before returning. The
+/// first exception thrown by a body is rethrown after every worker has finished.
 template <class F>
 void run_workers(unsigned workers, const F& body) {
     if (workers <= 1) {
@@ -128,17 +134,17 @@ void run_workers(unsigned workers, const F& body) {
         return;
     }
     std::vector<std::exception_ptr> errors(workers);
-    {
-        std::vector<std::jthread> pool;
-        pool.reserve(workers - 1);
-        const auto guarded = [&](unsigned w) {
-            try {
-                body(w);
-            } catch (...) {
-                errors[w] = std::current_exception();
-            }
-        };
-        for (unsigned w = 1; w < workers; ++w) pool.emplace_back(guarded, w);
+    const auto guarded = [&](unsigned w) noexcept {
+        try {
+            body(w);
+        } catch (...) {
+            errors[w] = std::current_exception();
+        }
+    };
+    if (!worker_pool::shared().try_run(workers, guarded)) {
+        std::vector<std::jthread> threads;
+        threads.reserve(workers - 1);
+        for (unsigned w = 1; w < workers; ++w) threads.emplace_back(guarded, w);
         guarded(0u);
     } // joins
     for (const std::exception_ptr& e : errors)

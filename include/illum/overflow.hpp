@@ -16,7 +16,10 @@ namespace illum {
 
 /// An overflow policy maps each shaded colour as it is written (`map`) and may finish a
 /// frame with a pass over the whole image (`resolve`). Per-pixel policies have an empty
-/// resolve; frame policies an identity map.
+/// resolve; frame policies an identity map. Optionally `map_lit(s)`: map's rule for one lit
+/// channel, written with select() so that `s` may be a scalar or a SIMD batch of channel
+/// values (one per pixel); the SIMD rasterizer then maps Gouraud and flat pixels in lanes
+/// (the built-in policies have it; map() applies it to each lit channel).
 template <class P, class C>
 concept OverflowPolicy = Colour<C> && requires(const P& p, const C& c, image_view<C> view) {
     { p.map(c) } -> std::same_as<C>;
@@ -30,20 +33,32 @@ struct clamp_overflow {
     template <Colour C>
     constexpr C map(C c) const noexcept {
         using T = typename C::value_type;
-        for (std::size_t i = 0; i < C::channels; ++i) {
-            const T top = i < C::lit_channels ? T(maximum) : T(1);
-            c[i] = c[i] > T(0) ? (c[i] < top ? c[i] : top) : T(0);
-        }
+        for (std::size_t i = 0; i < C::channels; ++i) c[i] = clamp(c[i], i < C::lit_channels ? T(maximum) : T(1));
         return c;
+    }
+    /// A lit channel (or a batch of them): c > 0 ? (c < maximum ? c : maximum) : 0.
+    template <class S>
+    ILLUM_ALWAYS_INLINE constexpr S map_lit(const S& c) const noexcept {
+        return clamp(c, S(element_t<S>(maximum)));
     }
     template <Colour C>
     constexpr void resolve(image_view<C>) const noexcept {}
+
+private:
+    /// [0, top], NaN -> 0, with the same comparisons for scalars and lanes.
+    template <class S>
+    ILLUM_ALWAYS_INLINE static constexpr S clamp(const S& c, const S& top) noexcept {
+        const S zero = S(element_t<S>(0));
+        return select(zero < c, select(c < top, c, top), zero);
+    }
 };
 
 /// Keep HDR values as computed (for tone mapping or analysis downstream).
 struct keep_hdr {
     template <Colour C>
     constexpr C map(const C& c) const noexcept { return c; }
+    template <class S>
+    ILLUM_ALWAYS_INLINE constexpr S map_lit(const S& c) const noexcept { return c; }
     template <Colour C>
     constexpr void resolve(image_view<C>) const noexcept {}
 };
@@ -57,10 +72,15 @@ struct divide_by_peak {
     bool always = false;
     template <Colour C>
     constexpr C map(C c) const noexcept {
-        using T = typename C::value_type;
-        for (std::size_t i = 0; i < C::channels; ++i)
-            c[i] = (c[i] >= T(0) && c[i] <= std::numeric_limits<T>::max()) ? c[i] : T(0);
+        for (std::size_t i = 0; i < C::channels; ++i) c[i] = map_lit(c[i]);
         return c;
+    }
+    /// A channel (or a batch of them) kept if finite and >= 0, else 0.
+    template <class S>
+    ILLUM_ALWAYS_INLINE constexpr S map_lit(const S& c) const noexcept {
+        using E = element_t<S>;
+        const S zero = S(E(0)), largest = S(std::numeric_limits<E>::max());
+        return select(zero <= c && c <= largest, c, zero);
     }
     template <Colour C>
     void resolve(image_view<C> view) const noexcept {

@@ -4,11 +4,11 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <tuple>
 #include <type_traits>
 #include <utility>
-#include <vector>
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
@@ -158,8 +158,11 @@ private:
         const glm::mat3 normal_matrix = glm::transpose(glm::inverse(upper));
 
         const std::size_t n = m.positions.size();
-        std::vector<glm::vec3> eye_positions(n);
-        std::vector<clip_vertex<varying_type>> vertices(n);
+        // every element is written by the vertex stage below, so not value-initialised: zeroing
+        // them was serial work of the calling thread (5 MB for a 200k-triangle sphere's Phong
+        // varyings; 2 threads, that frame 1.05x faster without it)
+        const std::unique_ptr<glm::vec3[]> eye_positions(new glm::vec3[n]);
+        const std::unique_ptr<clip_vertex<varying_type>[]> vertices(new clip_vertex<varying_type>[n]);
         // eye and clip positions of vertex i; returns its unit eye-space normal (0 without normals)
         const auto transform = [&](std::size_t i) {
             const glm::vec4 eye = model_view * glm::vec4(m.positions[i], 1.0f);
@@ -215,7 +218,7 @@ private:
                 };
                 detail::draw_tiled<Depth, ScreenInterpolation, HasDepth>(
                     execution_.thread_count(), execution_.tile_size(), program, prepare, ctx,
-                    std::span<const clip_vertex<varying_type>>(vertices), std::span<const std::uint32_t>(m.indices),
+                    std::span<const clip_vertex<varying_type>>(vertices.get(), n), std::span<const std::uint32_t>(m.indices),
                     provoking_slot_v<Interp>, target, overflow_, clear);
                 return;
             }

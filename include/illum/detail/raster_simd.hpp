@@ -381,32 +381,6 @@ inline constexpr colour_fragment colour_fragment_of<flat_shading<flat_normal::la
 template <>
 inline constexpr colour_fragment colour_fragment_of<flat_shading<flat_normal::first_vertex>> = colour_fragment::triangle;
 
-/// Lane-wise Overflow::map of one lit channel for the built-in per-pixel policies (the same
-/// comparisons and choices per lane, NaN included); others have none and store lane by lane.
-template <class Overflow>
-struct overflow_lanes;
-template <>
-struct overflow_lanes<keep_hdr> {
-    template <class B>
-    static B map(const keep_hdr&, const B& c) noexcept { return c; }
-};
-template <>
-struct overflow_lanes<clamp_overflow> {
-    template <class B>
-    static B map(const clamp_overflow& o, const B& c) noexcept {
-        const B top(o.maximum), zero(0.0f);
-        return select(c > zero, select(c < top, c, top), zero); // c > 0 ? (c < top ? c : top) : 0
-    }
-};
-template <>
-struct overflow_lanes<divide_by_peak> {
-    template <class B>
-    static B map(const divide_by_peak&, const B& c) noexcept {
-        const B zero(0.0f), largest(std::numeric_limits<float>::max());
-        return select(c >= zero && c <= largest, c, zero);
-    }
-};
-
 /// Stores the lanes of `pass` of an RGB float colour (channels r, g, b in lanes) to pixel + i,
 /// when the target has AVX-512 and BMI2 and B is 16 native lanes: the channels interleaved into
 /// three 16-float vectors (r0 g0 b0 r1 ...) by two-source permutes, stored under the pass mask
@@ -455,7 +429,7 @@ bool store_rgb_lanes(Pixel* pixel, const B& r, const B& g, const B& b, const typ
 /// overflow.map(program.fragment(state, its colour)); elsewhere for_each_fragment through
 /// fill_triangle. Either way the pixels get exactly fill_triangle's values. For RGB float
 /// pixels of Gouraud or provoking-vertex flat (colour_fragment_of) under a built-in per-pixel
-/// overflow policy (overflow_lanes), the colour (flat: the triangle's, not interpolated) is
+/// overflow policy with map_lit (overflow.hpp), the colour (flat: the triangle's, not interpolated) is
 /// mapped in lanes and stored by store_rgb_lanes where the ISA has it (measured: Gouraud 20k
 /// 1 light 6.44 -> 5.44 ms, flat 20k 8 lights 6.22 -> 5.13 ms at 1 thread, medians of 8).
 struct colour_batch_fill {
@@ -482,12 +456,12 @@ struct colour_batch_fill {
                 constexpr colour_fragment kind = colour_fragment_of<typename Program::interpolator_type>;
                 constexpr bool lane_colours = kind != colour_fragment::unknown && channels == 3 && V::lit_channels == 3 &&
                                               std::is_same_v<Pixel, V> && requires(const Overflow& o, const B& c) {
-                                                  overflow_lanes<Overflow>::map(o, c);
+                                                  { o.map_lit(c) } -> std::same_as<B>;
                                               };
                 // flat: the triangle's one colour, mapped once for all its pixels
                 B flat[3];
                 if constexpr (lane_colours && kind == colour_fragment::triangle)
-                    for (std::size_t ch = 0; ch < 3; ++ch) flat[ch] = overflow_lanes<Overflow>::map(overflow, B(state.c[ch]));
+                    for (std::size_t ch = 0; ch < 3; ++ch) flat[ch] = overflow.map_lit(B(state.c[ch]));
                 walk_lanes<B, Depth, Interp, HasDepth>(
                     ctx, walk, tri, target,
                     [&](Pixel* pixel, const typename B::mask_type& pass, const std::array<B, 3>& w) {
@@ -495,8 +469,7 @@ struct colour_batch_fill {
                             if constexpr (kind == colour_fragment::interpolated) {
                                 B c[3];
                                 for (std::size_t ch = 0; ch < 3; ++ch)
-                                    c[ch] = overflow_lanes<Overflow>::map(
-                                        overflow, corner[0][ch] * w[0] + corner[1][ch] * w[1] + corner[2][ch] * w[2]);
+                                    c[ch] = overflow.map_lit(corner[0][ch] * w[0] + corner[1][ch] * w[1] + corner[2][ch] * w[2]);
                                 if (store_rgb_lanes(pixel, c[0], c[1], c[2], pass)) return;
                             } else if (store_rgb_lanes(pixel, flat[0], flat[1], flat[2], pass)) {
                                 return;
