@@ -13,6 +13,8 @@ option(ILLUM_BUILD_EXAMPLES "Build the examples (gallery)" ${ILLUM_MASTER_PROJEC
 option(ILLUM_INSTALL "Generate the install target" ${ILLUM_MASTER_PROJECT})
 option(ILLUM_SANITIZE "Build tests with -fsanitize=address,undefined" OFF)
 option(ILLUM_WITH_MESA "Build the tests and benchmarks that use Mesa (OSMesa) as reference" ON)
+option(ILLUM_BUILD_TRADEOFF_TOOLS
+       "With the benchmarks, build the speed/accuracy report's accuracy_report and trade_bench (scripts/tradeoff.sh)" ON)
 
 include(GNUInstallDirs)
 find_package(glm CONFIG REQUIRED)

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Builds and runs the whole test suite through ctest: a g++ Release build, then the same
+# Builds and runs the whole test suite through ctest: a g++ Release build (with the benchmarks,
+# so they are compiled; the trade-off report's tools are left to scripts/tradeoff.sh), then the same
 # suite under clang with AddressSanitizer + UndefinedBehaviorSanitizer, then each fuzzer for
 # a bounded time. Installs the dependencies first (Debian 12).
 set -euo pipefail
@@ -8,7 +9,7 @@ bash scripts/install-deps.sh
 jobs=$(nproc)
 
 cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=g++ \
-      -DILLUM_BUILD_TESTS=ON -DILLUM_BUILD_BENCHMARKS=ON -DILLUM_BUILD_EXAMPLES=ON
+      -DILLUM_BUILD_TESTS=ON -DILLUM_BUILD_BENCHMARKS=ON -DILLUM_BUILD_EXAMPLES=ON -DILLUM_BUILD_TRADEOFF_TOOLS=OFF
 cmake --build build/release -j "$jobs"
 ctest --test-dir build/release -j "$jobs" --output-on-failure
 

@@ -22,6 +22,11 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#if defined(__unix__)
+#include <sys/wait.h>
+#include <unistd.h>
+#endif
+
 using namespace illum;
 
 namespace {
@@ -281,6 +286,25 @@ TEST_CASE("run_workers from inside a worker, and from two threads at once, runs 
     CHECK(sums[0].load() == 300L * 999 * 1000 / 2);
     CHECK(sums[1].load() == 300L * 999 * 1000 / 2);
 }
+
+#if defined(__unix__)
+TEST_CASE("run_workers in a forked child, whose parent's pool threads were not copied, runs every part", "[execution]") {
+    detail::run_workers(3, [](unsigned) {}); // the parent's pool has helpers now
+    REQUIRE(detail::worker_pool::shared().size() >= 2);
+    const pid_t child = fork();
+    REQUIRE(child >= 0);
+    if (child == 0) { // no Catch2 here: report through the exit status only
+        alarm(20);    // a child waiting for helpers that do not exist dies of SIGALRM
+        std::atomic<int> hits[3] = {0, 0, 0};
+        detail::run_workers(3, [&](unsigned w) { ++hits[w]; });
+        _exit(hits[0] == 1 && hits[1] == 1 && hits[2] == 1 ? 0 : 1);
+    }
+    int status = 0;
+    REQUIRE(waitpid(child, &status, 0) == child);
+    CHECK(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 0);
+}
+#endif
 
 TEST_CASE("the tile grid is coarsened so it never exceeds 2^16 tiles", "[execution]") {
     detail::raster_context ctx{};

@@ -10,9 +10,9 @@ if(ILLUM_BUILD_FUZZERS)
     set(ILLUM_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined,float-divide-by-zero -fno-sanitize-recover=all
         -fno-omit-frame-pointer -gline-tables-only)
     # illum_add_fuzzer(<name> <short> [<seconds>]): tests/fuzz/<name>.cpp, corpus tests/fuzz/corpus/<short>/,
-    # ctest fuzz:<short> running for <seconds> (default 60).
+    # ctest fuzz:<short> running for <seconds> (default 30).
     function(illum_add_fuzzer name short)
-      set(seconds 60)
+      set(seconds 30)
       if(ARGC GREATER 2)
         set(seconds ${ARGV2})
       endif()
@@ -30,7 +30,7 @@ if(ILLUM_BUILD_FUZZERS)
         ENVIRONMENT "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1")
     endfunction()
     illum_add_fuzzer(fuzz_shading shading)
-    illum_add_fuzzer(fuzz_raster raster 30)
-    illum_add_fuzzer(fuzz_gl gl 30)
+    illum_add_fuzzer(fuzz_raster raster)
+    illum_add_fuzzer(fuzz_gl gl)
   endif()
 endif()

@@ -10,6 +10,9 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__unix__)
+#include <unistd.h>
+#endif
 
 namespace illum::detail {
 
@@ -42,8 +45,9 @@ T wait_for_change(const std::atomic<T>& value, T old, int spins) noexcept {
 /// Threads are started on first use and when a job needs more of them than exist, and are
 /// then kept (the pool lives until the process ends; see shared()). One job at a time:
 /// try_run returns false, without running anything, when the pool is already running a job
-/// (a draw on another thread, or run_workers called from inside a job's body); the caller
-/// then starts its own threads. A job's body must not throw (run_workers wraps it).
+/// (a draw on another thread, or run_workers called from inside a job's body), and in the
+/// child of a fork() (which has none of the parent's helper threads); the caller then starts
+/// its own threads. A job's body must not throw (run_workers wraps it).
 class worker_pool {
 public:
     /// The process's pool, created on first use and never destroyed (its threads sleep in
@@ -62,6 +66,7 @@ public:
     /// threads it needs.
     template <class F>
     bool try_run(unsigned parts, const F& body) noexcept {
+        if (process_id() != owner_) return false; // a forked child: the helpers were not copied
         bool idle = false;
         if (!busy_.compare_exchange_strong(idle, true, std::memory_order_acquire)) return false;
         const unsigned helpers = parts - 1;
@@ -97,6 +102,15 @@ private:
 
     worker_pool() = default;
 
+    /// The calling process's id (getpid on POSIX systems, 0 elsewhere).
+    static long process_id() noexcept {
+#if defined(__unix__)
+        return long(::getpid());
+#else
+        return 0;
+#endif
+    }
+
     /// Starts helper threads until there are `helpers` of them; false if one cannot be started.
     bool grow(unsigned helpers) noexcept {
         try {
@@ -124,6 +138,7 @@ private:
         }
     }
 
+    const long owner_ = process_id(); // the process whose threads these are
     std::atomic<bool> busy_{false};
     std::atomic<unsigned> pending_{0};
     const void* body_ = nullptr;
