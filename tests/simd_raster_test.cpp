@@ -5,8 +5,13 @@ using namespace simd_raster_support;
 
 namespace {
 
-/// scalar vs SIMD (native batch and an 8-lane fixed-size batch) for one configuration, over
-/// meshes x depth on/off x cull none/back, sequential and tiled.
+/// An 8-lane batch: fixed-size at the default ISA (SSE2), the AVX2 native batch in a -march=native
+/// build on an AVX2 machine, and on an AVX-512 one the 256-bit ABI, which takes store_rgb_lanes'
+/// AVX2 stores there too.
+using batch8 = stdx::simd<float, stdx::simd_abi::deduce_t<float, 8>>;
+
+/// scalar vs SIMD (native batch and batch8) for one configuration, over meshes x depth on/off x
+/// cull none/back, sequential and tiled.
 template <class Interp, class Lights, class ViewerT = infinite_viewer, class Math = exact_math,
           class ScreenInterp = perspective_correct>
 void compare_paths(const Lights& lights, Math math = {}, ViewerT viewer = {}) {
@@ -21,7 +26,7 @@ void compare_paths(const Lights& lights, Math math = {}, ViewerT viewer = {}) {
                 CHECK(same_bits(reference, render<Interp, simd_fragments<>, Lights, ViewerT, Math,
                                                   sequential_execution, ScreenInterp>(lights, meshes[mi], with_depth,
                                                                                       cull, {}, math, viewer)));
-                CHECK(same_bits(reference, render<Interp, simd_fragments<stdx::fixed_size_simd<float, 8>>, Lights,
+                CHECK(same_bits(reference, render<Interp, simd_fragments<batch8>, Lights,
                                                   ViewerT, Math, sequential_execution, ScreenInterp>(
                                                lights, meshes[mi], with_depth, cull, {}, math, viewer)));
                 for (unsigned threads : {2u, 3u})

@@ -124,8 +124,9 @@ inline std::pair<std::size_t, std::size_t> chunk(std::size_t n, unsigned parts, 
 
 /// Runs body(worker) for worker = 0 .. workers - 1, worker 0 on the calling thread, the rest
 /// on the helper threads of worker_pool::shared() (started once, reused by every phase of every
-/// draw), and returns when all have finished. When the pool is busy (a draw on another thread,
-/// or a call from inside a body) the helpers are new threads, joined before returning. The
+/// draw), and returns when all have finished. When the pool cannot take the call (busy with a
+/// draw on another thread or a call from inside a body, or this is a forked child of the
+/// process that started it) the helpers are new threads, joined before returning. The
 /// first exception thrown by a body is rethrown after every worker has finished.
 template <class F>
 void run_workers(unsigned workers, const F& body) {

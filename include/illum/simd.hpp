@@ -6,7 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <experimental/simd>
-#if defined(__AVX512F__)
+#if defined(__AVX512F__) || defined(__FMA__)
 #include <immintrin.h>
 #endif
 #include <span>
@@ -78,15 +78,28 @@ struct ieee_access<std::experimental::simd<T, Abi>> {
     ILLUM_ALWAYS_INLINE static batch gather(const float* table, const bits& i) noexcept {
         return batch([&](auto k) { return static_cast<T>(table[i[k]]); });
     }
-    /// a * b + c rounded once (fast_pow_math's poly_step). With AVX-512 the native 16-float and
-    /// 8-double batches use the instruction directly: std::experimental::fma is an out-of-line
-    /// call at GCC 12's default inlining limits, which halved the 16-lane kernel's throughput.
+    /// a * b + c rounded once (fast_pow_math's poly_step). Native batches of 512, 256 and 128
+    /// bits use the instruction directly where the target has it (AVX-512F; FMA): at GCC 12's
+    /// default inlining limits std::experimental::fma is an out-of-line call, which halved the
+    /// 16-lane kernel's throughput with AVX-512, and with AVX2 left 8 directional lights at
+    /// 15 M points/s, 62 % of the time in that call (docs/kernels.md).
     ILLUM_ALWAYS_INLINE static batch fma(const batch& a, const batch& b, const batch& c) noexcept {
 #if defined(__AVX512F__)
         if constexpr (std::is_same_v<T, float> && batch::size() == 16 && requires { static_cast<__m512>(a); })
             return batch(_mm512_fmadd_ps(static_cast<__m512>(a), static_cast<__m512>(b), static_cast<__m512>(c)));
         else if constexpr (std::is_same_v<T, double> && batch::size() == 8 && requires { static_cast<__m512d>(a); })
             return batch(_mm512_fmadd_pd(static_cast<__m512d>(a), static_cast<__m512d>(b), static_cast<__m512d>(c)));
+        else
+#endif
+#if defined(__FMA__)
+        if constexpr (std::is_same_v<T, float> && batch::size() == 8 && requires { static_cast<__m256>(a); })
+            return batch(_mm256_fmadd_ps(static_cast<__m256>(a), static_cast<__m256>(b), static_cast<__m256>(c)));
+        else if constexpr (std::is_same_v<T, double> && batch::size() == 4 && requires { static_cast<__m256d>(a); })
+            return batch(_mm256_fmadd_pd(static_cast<__m256d>(a), static_cast<__m256d>(b), static_cast<__m256d>(c)));
+        else if constexpr (std::is_same_v<T, float> && batch::size() == 4 && requires { static_cast<__m128>(a); })
+            return batch(_mm_fmadd_ps(static_cast<__m128>(a), static_cast<__m128>(b), static_cast<__m128>(c)));
+        else if constexpr (std::is_same_v<T, double> && batch::size() == 2 && requires { static_cast<__m128d>(a); })
+            return batch(_mm_fmadd_pd(static_cast<__m128d>(a), static_cast<__m128d>(b), static_cast<__m128d>(c)));
         else
 #endif
             return std::experimental::fma(a, b, c);

@@ -19,6 +19,18 @@ struct batch_vec3 {
     S x, y, z;
     constexpr batch_vec3() = default;
     constexpr batch_vec3(S x_, S y_, S z_) : x(x_), y(y_), z(z_) {}
+    // Copies member by member (one whole-vector move per component): GCC 12 copies an
+    // implicitly copyable aggregate of vectors in 16-byte pieces under AVX2 tuning (znver3),
+    // and the 32-byte loads of the copy that follow then wait for a failed store-to-load
+    // forward (a point light's incidence vector: SIMD Phong 20k 8 lights 1.17x faster with
+    // this on Zen 3, docs/speed.md)
+    ILLUM_ALWAYS_INLINE constexpr batch_vec3(const batch_vec3& o) : x(o.x), y(o.y), z(o.z) {}
+    ILLUM_ALWAYS_INLINE constexpr batch_vec3& operator=(const batch_vec3& o) {
+        x = o.x;
+        y = o.y;
+        z = o.z;
+        return *this;
+    }
     template <class T>
     constexpr batch_vec3(const glm::vec<3, T>& v) : x(S(v.x)), y(S(v.y)), z(S(v.z)) {}
     ILLUM_ALWAYS_INLINE friend constexpr batch_vec3 operator+(const batch_vec3& a, const batch_vec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }

@@ -9,7 +9,7 @@
 #include <limits>
 #include <experimental/simd>
 #include <type_traits>
-#if defined(__AVX512F__)
+#if defined(__AVX2__) || defined(__AVX512F__)
 #include <immintrin.h>
 #endif
 
@@ -292,7 +292,15 @@ void walk_lanes(const raster_context& ctx, const triangle_walk& walk, const fixe
                     where(inside, stored).copy_from(depth, stdx::element_aligned);
                 pass = pass && depth_lanes<Depth>::pass(clamped, stored);
                 if (stdx::none_of(pass)) continue;
-                where(pass, clamped).copy_to(depth, stdx::element_aligned);
+                if (n == lanes) { // every lane in the span: the stored values kept, one whole store
+                    // (AVX2's masked store, vmaskmovps, took 4.1 ns in a loop on Zen 3 against
+                    // 0.95 ns for a blend and a whole store; flat 20k 1 light 1 thread 1.07x
+                    // faster, Gouraud 1.03x, docs/speed.md)
+                    where(pass, stored) = clamped;
+                    stored.copy_to(depth, stdx::element_aligned);
+                } else {
+                    where(pass, clamped).copy_to(depth, stdx::element_aligned);
+                }
             }
             chunk(colour_row + column, pass, Interp::weights(b, inv_w));
         }
@@ -384,7 +392,9 @@ inline constexpr colour_fragment colour_fragment_of<flat_shading<flat_normal::fi
 /// Stores the lanes of `pass` of an RGB float colour (channels r, g, b in lanes) to pixel + i,
 /// when the target has AVX-512 and BMI2 and B is 16 native lanes: the channels interleaved into
 /// three 16-float vectors (r0 g0 b0 r1 ...) by two-source permutes, stored under the pass mask
-/// widened to three bits a lane; returns false (nothing stored) elsewhere.
+/// widened to three bits a lane; when it has AVX2 and B is 8 native lanes: interleaved by
+/// permutes and blends and stored whole when every lane passes, else lane by lane; returns
+/// false (nothing stored) elsewhere.
 template <class B, class Pixel>
 bool store_rgb_lanes(Pixel* pixel, const B& r, const B& g, const B& b, const typename B::mask_type& pass) noexcept {
 #if defined(__AVX512F__) && defined(__BMI2__)
@@ -415,6 +425,34 @@ bool store_rgb_lanes(Pixel* pixel, const B& r, const B& g, const B& b, const typ
             const __m512 rgb = _mm512_permutex2var_ps(rg, second(o), vb);
             _mm512_mask_storeu_ps(out + 16 * o, static_cast<__mmask16>(wide >> (16 * o)), rgb);
         }
+        return true;
+    }
+#endif
+#if defined(__AVX2__)
+    if constexpr (B::size() == 8 && sizeof(Pixel) == 3 * sizeof(float) && requires(const B& v) { static_cast<__m256>(v); }) {
+        float* out = reinterpret_cast<float*>(pixel);
+        if (std::experimental::all_of(pass)) {
+            // output float p = 8 o + j is channel p % 3 of lane p / 3: the three channels
+            // permuted to lane p / 3, then blended by channel (immediate masks: bit j set where
+            // p % 3 is 1, for g, or 2, for b); three whole stores
+            const __m256 vr = static_cast<__m256>(r), vg = static_cast<__m256>(g), vb = static_cast<__m256>(b);
+            const auto interleave = [&]<int G, int Bl>(__m256i lane) {
+                const __m256 rg = _mm256_blend_ps(_mm256_permutevar8x32_ps(vr, lane), _mm256_permutevar8x32_ps(vg, lane), G);
+                return _mm256_blend_ps(rg, _mm256_permutevar8x32_ps(vb, lane), Bl);
+            };
+            _mm256_storeu_ps(out, interleave.template operator()<0x92, 0x24>(_mm256_setr_epi32(0, 0, 0, 1, 1, 1, 2, 2)));
+            _mm256_storeu_ps(out + 8, interleave.template operator()<0x24, 0x49>(_mm256_setr_epi32(2, 3, 3, 3, 4, 4, 4, 5)));
+            _mm256_storeu_ps(out + 16, interleave.template operator()<0x49, 0x92>(_mm256_setr_epi32(5, 5, 6, 6, 6, 7, 7, 7)));
+            return true;
+        }
+        // some lanes fail: 12 bytes a passing lane (AVX2's masked store is microcoded on AMD)
+        alignas(32) float value[3][8];
+        r.copy_to(value[0], std::experimental::vector_aligned);
+        g.copy_to(value[1], std::experimental::vector_aligned);
+        b.copy_to(value[2], std::experimental::vector_aligned);
+        for (int i = 0; i < 8; ++i)
+            if (pass[i])
+                for (int ch = 0; ch < 3; ++ch) out[3 * i + ch] = value[ch][i];
         return true;
     }
 #endif
