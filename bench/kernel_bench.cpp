@@ -357,14 +357,20 @@ void register_all() {
 
 // ------------------------------------------------------------------ the machine's peak
 
-/// This core's peak single-precision rate, measured: 16 independent chains of fused
+/// This core's peak single-precision rate, measured: independent chains of fused
 /// multiply-adds on the native batch (more chains than FMA latency x FMA pipes, so the pipes,
 /// not the latency, limit it), through the same poly_step the fast pow uses (the FMA
 /// instruction with -march=native here). Counter "flops/s": 2 flops per lane per FMA. The
 /// kernels' fraction of peak (docs/kernels.md) divides their flops/s by this, from one run.
+/// 16 chains with AVX-512's 32 vector registers; 12 with 16 registers (AVX2: 16 chains and the
+/// two operands did not fit: 58 GFLOP/s measured on Zen 3 against 98-103 with 12 chains).
 void bm_peak_fma(benchmark::State& state) {
     using B = batch_f;
+#if defined(__AVX512F__)
     constexpr int chains = 16;
+#else
+    constexpr int chains = 12;
+#endif
     constexpr long steps = 4096;
     B acc[chains];
     for (int i = 0; i < chains; ++i) acc[i] = B(1.0f + 0.001f * float(i));
