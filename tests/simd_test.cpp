@@ -229,8 +229,14 @@ TEMPLATE_TEST_CASE("load_lanes pads the tail with the last point; lane() reads o
     CHECK(lane(none, 0) == glm::vec3(0));
 }
 
+// The deduce_t batches are the 512-, 256- and 128-bit ABIs the target has (ieee_access' fma calls
+// the FMA instruction for each with __FMA__), fixed-size where it has none of that width.
 TEMPLATE_TEST_CASE("fast_pow_math's polynomial step on a batch rounds as the scalar one, lane by lane, bit for bit",
-                   "[simd][fast_math]", batch_f, batch_d, (stdx::fixed_size_simd<float, 8>)) {
+                   "[simd][fast_math]", batch_f, batch_d, (stdx::fixed_size_simd<float, 8>),
+                   (stdx::simd<float, stdx::simd_abi::deduce_t<float, 8>>),
+                   (stdx::simd<double, stdx::simd_abi::deduce_t<double, 4>>),
+                   (stdx::simd<float, stdx::simd_abi::deduce_t<float, 4>>),
+                   (stdx::simd<double, stdx::simd_abi::deduce_t<double, 2>>)) {
     using B = TestType;
     using E = element_t<B>;
     // a * b + c with a cancelling product: a fused step keeps the low bits of a * b, a
