@@ -445,7 +445,8 @@ bool store_rgb_lanes(Pixel* pixel, const B& r, const B& g, const B& b, const typ
             _mm256_storeu_ps(out + 16, interleave.template operator()<0x49, 0x92>(_mm256_setr_epi32(5, 5, 6, 6, 6, 7, 7, 7)));
             return true;
         }
-        // some lanes fail: 12 bytes a passing lane (AVX2's masked store is microcoded on AMD)
+        // some lanes fail: 12 bytes a passing lane (masked stores for these were 0.95-0.97x as
+        // fast on Zen 3, whose vmaskmovps store is slow; docs/speed.md)
         alignas(32) float value[3][8];
         r.copy_to(value[0], std::experimental::vector_aligned);
         g.copy_to(value[1], std::experimental::vector_aligned);
