@@ -3,12 +3,16 @@
 // Every case asserts no NaN/Inf, the policy's range, and the analytic limit where there is one.
 #include <catch2/catch.hpp>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <span>
 #include <tuple>
+#include <type_traits>
 #include <vector>
 
+#include <illum/fast_math.hpp>
 #include <illum/illum.hpp>
 
 using namespace illum;
@@ -77,6 +81,46 @@ TEMPLATE_TEST_CASE("safe_normalize: zero, NaN and Inf give the zero vector; tiny
     REQUIRE(huge.x == Approx(std::sqrt(0.5)).epsilon(tol<T>()));
     REQUIRE(huge.y == Approx(std::sqrt(0.5)).epsilon(tol<T>()));
     REQUIRE(huge.z == 0);
+}
+
+TEMPLATE_TEST_CASE("safe_normalize's unscaled path gives the bits of the scaled path, at and around its bounds",
+                   "[extremes][math]", float, double) {
+    using T = TestType;
+    using U = std::conditional_t<std::is_same_v<T, float>, std::uint32_t, std::uint64_t>;
+    const auto same_bits = [](const v3<T>& a, const v3<T>& b) {
+        return std::bit_cast<U>(a.x) == std::bit_cast<U>(b.x) && std::bit_cast<U>(a.y) == std::bit_cast<U>(b.y) &&
+               std::bit_cast<U>(a.z) == std::bit_cast<U>(b.z);
+    };
+    // every binary exponent of the type, each with directions along an axis, a diagonal and
+    // skewed ones (one component 2^-30 of the others, whose square may be denormal)
+    const std::vector<v3<T>> directions{{1, 0, 0},         {0, -1, 0},           {0.6, 0.8, 0},
+                                        {-1, 1, 1},        {1, T(0x1p-30), 0.5}, {0.3, -0.2, T(0x1p-30)},
+                                        {1.9, -1.7, 1.99}, {T(0x1p-30), 1, 0}};
+    std::size_t compared = 0;
+    const auto check = [&](const v3<T>& v, const auto& math) {
+        const v3<T> fast = safe_normalize(v, math), general = detail::scaled_normalize(v, math);
+        INFO(v.x << " " << v.y << " " << v.z << ": " << fast.x << " " << fast.y << " " << fast.z << " vs "
+                 << general.x << " " << general.y << " " << general.z);
+        REQUIRE(same_bits(fast, general));
+        ++compared;
+    };
+    for (int e = std::numeric_limits<T>::min_exponent - std::numeric_limits<T>::digits;
+         e <= std::numeric_limits<T>::max_exponent; ++e)
+        for (const v3<T>& d : directions) {
+            const v3<T> v(std::ldexp(d.x, e), std::ldexp(d.y, e), std::ldexp(d.z, e));
+            check(v, exact_math{});
+            check(v, rsqrt_newton_math{});
+        }
+    // |v|^2 exactly at each bound and one ulp of the component either side
+    const int half_bound = std::is_same_v<T, float> ? 50 : 350;
+    for (int e : {-half_bound, half_bound})
+        for (T x : {std::ldexp(T(1), e), std::nextafter(std::ldexp(T(1), e), T(0)),
+                    std::nextafter(std::ldexp(T(1), e), T(1e30))}) {
+            check(v3<T>(x, 0, 0), exact_math{});
+            check(v3<T>(0, -x, 0), exact_math{});
+            check(v3<T>(x / 2, x / 2, x / 2), exact_math{});
+        }
+    CHECK(compared > 2000);
 }
 
 TEMPLATE_TEST_CASE("degenerate normals: zero, denormal, NaN, facing away leave only the ambient term",

@@ -295,6 +295,50 @@ TEMPLATE_TEST_CASE("fast math policies on a batch equal the scalar policies lane
     CHECK(report.mismatches == 0);
 }
 
+TEMPLATE_TEST_CASE("safe_normalize on a batch equals the scalar one lane by lane, bit for bit, when some lanes are tiny, "
+                   "huge, zero or NaN", "[simd][math]", batch_f, batch_d, (stdx::fixed_size_simd<float, 8>)) {
+    using B = TestType;
+    using T = element_t<B>;
+    constexpr std::size_t lanes = lanes_v<B>;
+    const T nan = std::numeric_limits<T>::quiet_NaN(), inf = std::numeric_limits<T>::infinity();
+    const T tiny = std::numeric_limits<T>::denorm_min() * 5, huge = std::numeric_limits<T>::max() / 4;
+    // ordinary vectors in every lane but one, which holds each of the cases in turn (all lanes
+    // ordinary is the unscaled path, one odd lane sends the whole batch down the scaled one)
+    const std::vector<glm::vec<3, T>> odd{{tiny, 0, tiny}, {huge, -huge, 0}, {0, 0, 0}, {nan, 1, 0},
+                                          {inf, 0, 0},     {T(1e-20), 0, 0}, {T(3e19), 1, 0}, {1, 2, 3}};
+    std::size_t compared = 0, mismatches = 0;
+    for (const auto& o : odd)
+        for (std::size_t at = 0; at < lanes; ++at) {
+            std::vector<glm::vec<3, T>> v(lanes);
+            for (std::size_t i = 0; i < lanes; ++i) v[i] = i == at ? o : glm::vec<3, T>(T(i) + 1, -T(0.5), T(0.25) * T(i));
+            const vec3<B> b{B([&](auto k) { return v[k].x; }), B([&](auto k) { return v[k].y; }),
+                            B([&](auto k) { return v[k].z; })};
+            const auto run = [&](const auto& math) {
+                const vec3<B> r = safe_normalize(b, math);
+                for (std::size_t i = 0; i < lanes; ++i) {
+                    const glm::vec<3, T> s = safe_normalize(v[i], math);
+                    ++compared;
+                    const bool same = std::bit_cast<typename detail::ieee_access<T>::bits>(T(r.x[i])) ==
+                                          std::bit_cast<typename detail::ieee_access<T>::bits>(s.x) &&
+                                      std::bit_cast<typename detail::ieee_access<T>::bits>(T(r.y[i])) ==
+                                          std::bit_cast<typename detail::ieee_access<T>::bits>(s.y) &&
+                                      std::bit_cast<typename detail::ieee_access<T>::bits>(T(r.z[i])) ==
+                                          std::bit_cast<typename detail::ieee_access<T>::bits>(s.z);
+                    if (!same) {
+                        ++mismatches;
+                        UNSCOPED_INFO("odd lane " << at << " (" << o.x << ", " << o.y << ", " << o.z << "), lane " << i
+                                                  << ": batch " << T(r.x[i]) << " " << T(r.y[i]) << " " << T(r.z[i])
+                                                  << " scalar " << s.x << " " << s.y << " " << s.z);
+                    }
+                }
+            };
+            run(exact_math{});
+            run(rsqrt_newton_math{});
+        }
+    CHECK(compared == 2 * odd.size() * lanes * lanes);
+    CHECK(mismatches == 0);
+}
+
 TEST_CASE("a batch shader equals the scalar shader lane by lane: every model, light kind, viewer, math policy", "[simd][shader]") {
     const lane_report report =
         run_grid<batch_f>(std::tuple{lambert{}, phong{}, blinn_phong{}, emissive{}},

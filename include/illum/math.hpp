@@ -49,12 +49,12 @@ ILLUM_ALWAYS_INLINE constexpr S unit_clamp(const S& x) noexcept {
 }
 } // namespace detail
 
-/// v / |v|, or the zero vector when v is zero, NaN or infinite, so a degenerate normal or
-/// a light at the shaded point yields no directional light instead of NaN. Scale-safe: v is
-/// first scaled by an exact power of two when its largest component is tiny (denormal
-/// normals) or huge (a light 1e20 units away), so |v|^2 neither underflows nor overflows.
+namespace detail {
+/// safe_normalize's general path: v scaled by an exact power of two when its largest component
+/// m is below 2^-60 or above 2^60 (2^-400, 2^400 for double), then divided by its length, the
+/// zero vector where |v|^2 is 0, NaN or infinite.
 template <class V, class Math>
-ILLUM_ALWAYS_INLINE constexpr V safe_normalize(const V& v, const Math& math) noexcept {
+ILLUM_ALWAYS_INLINE constexpr V scaled_normalize(const V& v, const Math& math) noexcept {
     using S = std::remove_cvref_t<decltype(v.x)>;
     using E = element_t<S>;
     constexpr bool is_float = sizeof(E) <= 4;
@@ -70,6 +70,33 @@ ILLUM_ALWAYS_INLINE constexpr V safe_normalize(const V& v, const Math& math) noe
     const S inv = math.rsqrt(select(ok, len2, S(E(1))));
     // Select per component: 0 * NaN (or 0 * Inf) would be NaN, not the promised zero vector.
     return V(select(ok, inv * w.x, S(E(0))), select(ok, inv * w.y, S(E(0))), select(ok, inv * w.z, S(E(0))));
+}
+} // namespace detail
+
+/// v / |v|, or the zero vector when v is zero, NaN or infinite, so a degenerate normal or
+/// a light at the shaded point yields no directional light instead of NaN. Scale-safe: v is
+/// first scaled by an exact power of two when its largest component is tiny (denormal
+/// normals) or huge (a light 1e20 units away), so |v|^2 neither underflows nor overflows.
+///
+/// The common case skips that scaling: when the unscaled |v|^2 lies in [2^-100, 2^100] for
+/// float ([2^-700, 2^700] for double) in every lane, the largest component m has
+/// 2^-51 < sqrt(|v|^2 / 3) <= m <= |v| <= 2^50 (2^-351 and 2^350), inside the limits where
+/// detail::scaled_normalize scales by exactly 1, so both paths give the same bits
+/// (tests/extremes_test.cpp compares them at and around the bounds, scalars and batches). For
+/// a batch the test is one branch on all lanes (all_lanes); a batch type whose traits have no
+/// all() always takes the general path. SIMD Phong 20k, 8 lights: ~1.05-1.1x (docs/speed.md).
+template <class V, class Math>
+ILLUM_ALWAYS_INLINE constexpr V safe_normalize(const V& v, const Math& math) noexcept {
+    using S = std::remove_cvref_t<decltype(v.x)>;
+    using E = element_t<S>;
+    constexpr bool is_float = sizeof(E) <= 4;
+    const S len2 = dot3(v, v);
+    const E low = is_float ? 0x1p-100f : 0x1p-700, high = is_float ? 0x1p100f : 0x1p700;
+    if (all_lanes<S>(S(low) <= len2 && len2 <= S(high))) {
+        const S inv = math.rsqrt(len2);
+        return V(inv * v.x, inv * v.y, inv * v.z);
+    }
+    return detail::scaled_normalize(v, math);
 }
 
 } // namespace illum

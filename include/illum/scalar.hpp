@@ -109,4 +109,19 @@ ILLUM_ALWAYS_INLINE constexpr bool any_lane(const mask_t<S>& m) noexcept {
         return true;
 }
 
+/// Whether every lane of mask m is set: m itself for float and double; for a batch type,
+/// scalar_traits<S>::all(m) where its traits supply it, else false (so code that takes a fast
+/// path only when every lane allows it always takes the general path on such a type).
+template <class S>
+ILLUM_ALWAYS_INLINE constexpr bool all_lanes(const mask_t<S>& m) noexcept {
+    if constexpr (std::is_same_v<mask_t<S>, bool>)
+        return m;
+    else if constexpr (requires {
+                           { scalar_traits<S>::all(m) } -> std::convertible_to<bool>;
+                       })
+        return scalar_traits<S>::all(m);
+    else
+        return false;
+}
+
 } // namespace illum

@@ -59,6 +59,8 @@ struct scalar_traits<std::experimental::simd<T, Abi>> {
     ILLUM_ALWAYS_INLINE static batch positive_part(const batch& a) noexcept { return select(batch(T(0)) < a, a, batch(T(0))); }
     /// Whether any lane of m is set (any_lane).
     ILLUM_ALWAYS_INLINE static bool any(const mask& m) noexcept { return std::experimental::any_of(m); }
+    /// Whether every lane of m is set (all_lanes).
+    ILLUM_ALWAYS_INLINE static bool all(const mask& m) noexcept { return std::experimental::all_of(m); }
 };
 
 static_assert(Scalar<batch_f> && Scalar<batch_d> && Scalar<std::experimental::fixed_size_simd<float, 8>>);

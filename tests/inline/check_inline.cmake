@@ -11,9 +11,9 @@ if(kernel_count LESS 3)
   message(FATAL_ERROR "the probe's three kernels are not in the object (found ${kernel_count})")
 endif()
 set(lane_operations
-    "scalar_traits<[^\n]*>::(select|max|min|abs|sqrt|positive_part|any)\\("
+    "scalar_traits<[^\n]*>::(select|max|min|abs|sqrt|positive_part|any|all)\\("
     "ieee_access<[^\n]*>::(to_bits|from_bits|fma)\\("
-    "fast_pow_math::(pow|log2)<" "poly_step<" "unit_clamp<" "safe_normalize<" "dot3<"
+    "fast_pow_math::(pow|log2)<" "poly_step<" "unit_clamp<" "safe_normalize<" "scaled_normalize<" "dot3<"
     "::half_vector<" "::specular_from_half<" "::specular_term<" "::incident<"
     # the shader's specular term (a lambda in accumulate_light): out of line, the fast pow's
     # chain of one light could not overlap the next light's (docs/kernels.md)
