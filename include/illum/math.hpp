@@ -84,7 +84,8 @@ ILLUM_ALWAYS_INLINE constexpr V scaled_normalize(const V& v, const Math& math) n
 /// detail::scaled_normalize scales by exactly 1, so both paths give the same bits
 /// (tests/extremes_test.cpp compares them at and around the bounds, scalars and batches). For
 /// a batch the test is one branch on all lanes (all_lanes); a batch type whose traits have no
-/// all() always takes the general path. SIMD Phong 20k, 8 lights: ~1.05-1.1x (docs/speed.md).
+/// all() always takes the general path. SIMD Phong 8 lights on Zen 3, A/B: 20k 1.11-1.14x, 200k
+/// 1.00-1.07x (docs/speed.md, run M).
 template <class V, class Math>
 ILLUM_ALWAYS_INLINE constexpr V safe_normalize(const V& v, const Math& math) noexcept {
     using S = std::remove_cvref_t<decltype(v.x)>;
