@@ -7,6 +7,9 @@ include(${PROJECT_SOURCE_DIR}/cmake/illum_warnings.cmake)
 add_library(illum_catch_main STATIC catch_main.cpp)
 target_link_libraries(illum_catch_main PUBLIC Catch2::Catch2 illum::illum)
 illum_project_options(illum_catch_main)
+# Catch2's own implementation (runner, reporters), not the code under test: unoptimised, it
+# compiles in 17 s instead of 40 s (g++ -O3) and 52 s (clang -O1 with ASan + UBSan).
+target_compile_options(illum_catch_main PRIVATE -O0)
 
 # illum_add_test(<name> [sources...] [LIBS libs...]): a Catch2 executable registered with ctest.
 function(illum_add_test name)
@@ -21,18 +24,24 @@ function(illum_add_test name)
   catch_discover_tests(${name} TEST_PREFIX "${name}:" DISCOVERY_TIMEOUT 60)
 endfunction()
 
-# illum_add_simd_identity_test(<name> [sources...] [INCLUDES dirs...]): a test whose SIMD
-# images must equal the scalar ones bit for bit, so it is built without FMA contraction; at the
-# default ISA as <name> and, with GCC, also at -march=native (16 float lanes with AVX-512) as
-# <name minus _test>_native_test. clang 14 is used at the default ISA only (see simd.hpp).
+# illum_add_simd_identity_test(<name> [sources...] [INCLUDES dirs...] [GCC_NATIVE_ONLY]): a test
+# whose SIMD images must equal the scalar ones bit for bit, so it is built without FMA
+# contraction; at the default ISA as <name> and, with GCC, also at -march=native (16 float lanes
+# with AVX-512) as <name minus _test>_native_test. clang 14 is used at the default ISA only (see
+# simd.hpp). GCC_NATIVE_ONLY: with GCC only the native build, for the whole-renderer comparisons
+# that are the costliest files to compile (scripts/test.sh's clang build compiles them at the
+# default ISA, under the sanitizers); the lane-level tests keep both ISAs with GCC.
 function(illum_add_simd_identity_test name)
-  cmake_parse_arguments(ARG "" "" "INCLUDES" ${ARGN})
+  cmake_parse_arguments(ARG "GCC_NATIVE_ONLY" "" "INCLUDES" ${ARGN})
   set(sources ${ARG_UNPARSED_ARGUMENTS})
   if(NOT sources)
     set(sources ${name}.cpp)
   endif()
-  illum_add_test(${name} ${sources})
-  set(targets ${name})
+  set(targets)
+  if(NOT (ARG_GCC_NATIVE_ONLY AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU"))
+    illum_add_test(${name} ${sources})
+    list(APPEND targets ${name})
+  endif()
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     string(REGEX REPLACE "_test$" "" stem ${name})
     illum_add_test(${stem}_native_test ${sources})

@@ -68,6 +68,9 @@ TEST_CASE("every gallery demo drawn with SIMD batches equals the scalar referenc
     using simd = illum::simd_fragments<>;
     compare(reference_demos(), examples::raster_demos<illum::sequential_execution, simd>());
     compare(reference_demos(), examples::raster_demos<illum::tiled_execution, simd>(illum::tiled_execution{2, 32}));
-    using simd8 = illum::simd_fragments<std::experimental::fixed_size_simd<float, 8>>;
+    // 8 lanes: AVX2's batch (the native one of an AVX2 build, which compiles nothing new), the
+    // 256-bit ABI on AVX-512, a fixed-size batch at the default ISA
+    namespace stdx = std::experimental;
+    using simd8 = illum::simd_fragments<stdx::simd<float, stdx::simd_abi::deduce_t<float, 8>>>;
     compare(reference_demos(), examples::raster_demos<illum::sequential_execution, simd8>());
 }

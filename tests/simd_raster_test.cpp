@@ -10,8 +10,16 @@ namespace {
 /// AVX2 stores there too.
 using batch8 = stdx::simd<float, stdx::simd_abi::deduce_t<float, 8>>;
 
-/// scalar vs SIMD (native batch and batch8) for one configuration, over meshes x depth on/off x
-/// cull none/back, sequential and tiled.
+/// Whether compare_paths also draws with batch8: for the default lights, viewer, math and
+/// interpolation only (every interpolator), since the lane count is independent of those
+/// choices and batch8 is, at the default ISA, a fixed-size batch, the costliest renderer to
+/// compile; the other configurations are compared with the native batch, sequential and tiled.
+template <class Lights, class ViewerT, class Math, class ScreenInterp>
+inline constexpr bool with_batch8 = std::is_same_v<Lights, all_lights> && std::is_same_v<ViewerT, infinite_viewer> &&
+                                    std::is_same_v<Math, exact_math> && std::is_same_v<ScreenInterp, perspective_correct>;
+
+/// scalar vs SIMD (native batch, and batch8 where with_batch8) for one configuration, over
+/// meshes x depth on/off x cull none/back, sequential and tiled.
 template <class Interp, class Lights, class ViewerT = infinite_viewer, class Math = exact_math,
           class ScreenInterp = perspective_correct>
 void compare_paths(const Lights& lights, Math math = {}, ViewerT viewer = {}) {
@@ -26,9 +34,10 @@ void compare_paths(const Lights& lights, Math math = {}, ViewerT viewer = {}) {
                 CHECK(same_bits(reference, render<Interp, simd_fragments<>, Lights, ViewerT, Math,
                                                   sequential_execution, ScreenInterp>(lights, meshes[mi], with_depth,
                                                                                       cull, {}, math, viewer)));
-                CHECK(same_bits(reference, render<Interp, simd_fragments<batch8>, Lights,
-                                                  ViewerT, Math, sequential_execution, ScreenInterp>(
-                                               lights, meshes[mi], with_depth, cull, {}, math, viewer)));
+                if constexpr (with_batch8<Lights, ViewerT, Math, ScreenInterp>)
+                    CHECK(same_bits(reference, render<Interp, simd_fragments<batch8>, Lights, ViewerT, Math,
+                                                      sequential_execution, ScreenInterp>(lights, meshes[mi], with_depth,
+                                                                                          cull, {}, math, viewer)));
                 for (unsigned threads : {2u, 3u})
                     CHECK(same_bits(reference, render<Interp, simd_fragments<>, Lights, ViewerT, Math,
                                                       tiled_execution, ScreenInterp>(

@@ -116,14 +116,23 @@ frame render_walk(const mesh& first, const mesh& second, const walk_setup& s) {
     return f;
 }
 
-/// scalar vs SIMD (native batch; for Phong also 8 and 16 fixed lanes) for one depth test,
-/// setup and interpolator; returns the reference frame.
+/// Depth tests whose walks are also compared with 8 and 16 fixed lanes (Phong). The lane
+/// count and the depth function are independent parts of the walker (the depth test is
+/// depth_lanes<Depth>::pass on whole batches), so two functions, one of them the walks of
+/// every case below, cover their pairs; the fixed-size batches are the costliest renderers to
+/// compile (each of the 8 depth functions with both widths and both interpolations would be
+/// 32 of them).
+template <class Depth>
+inline constexpr bool with_fixed_lanes = std::is_same_v<Depth, depth_less> || std::is_same_v<Depth, depth_lequal>;
+
+/// scalar vs SIMD (native batch; for Phong and with_fixed_lanes<Depth> also 8 and 16 fixed
+/// lanes) for one depth test, setup and interpolator; returns the reference frame.
 template <class Depth, class ScreenInterp, class Interp>
 frame compare_walk_of(const mesh& first, const mesh& second, const walk_setup& s) {
     INFO((std::is_same_v<Interp, phong_shading> ? "Phong" : std::is_same_v<Interp, gouraud_shading> ? "Gouraud" : "flat"));
     const frame reference = render_walk<Depth, scalar_fragments, ScreenInterp, Interp>(first, second, s);
     CHECK(same_bits(reference, render_walk<Depth, simd_fragments<>, ScreenInterp, Interp>(first, second, s)));
-    if constexpr (std::is_same_v<Interp, phong_shading>) { // the fixed batches once (compile time)
+    if constexpr (std::is_same_v<Interp, phong_shading> && with_fixed_lanes<Depth>) {
         CHECK(same_bits(reference, render_walk<Depth, simd_fragments<stdx::fixed_size_simd<float, 8>>, ScreenInterp,
                                                Interp>(first, second, s)));
         CHECK(same_bits(reference, render_walk<Depth, simd_fragments<stdx::fixed_size_simd<float, 16>>, ScreenInterp,
@@ -133,11 +142,12 @@ frame compare_walk_of(const mesh& first, const mesh& second, const walk_setup& s
 }
 
 /// compare_walk_of for the three walked programs: Phong (queued fragments), Gouraud and flat
-/// (colour varyings); returns Phong's reference frame.
+/// (colour varyings; flat, which takes Gouraud's batched program with a triangle colour, for
+/// the with_fixed_lanes depth tests); returns Phong's reference frame.
 template <class Depth, class ScreenInterp = perspective_correct>
 frame compare_walk(const mesh& first, const mesh& second, const walk_setup& s) {
     compare_walk_of<Depth, ScreenInterp, gouraud_shading>(first, second, s);
-    compare_walk_of<Depth, ScreenInterp, flat_shading<>>(first, second, s);
+    if constexpr (with_fixed_lanes<Depth>) compare_walk_of<Depth, ScreenInterp, flat_shading<>>(first, second, s);
     return compare_walk_of<Depth, ScreenInterp, phong_shading>(first, second, s);
 }
 
@@ -208,7 +218,8 @@ TEMPLATE_TEST_CASE("SIMD walker: every depth test, over a depth buffer set by ov
         CHECK(differing_pixels(first_only, same) > 100);
     else if constexpr (!std::is_same_v<TestType, depth_never>)
         CHECK(differing_pixels(first_only, different) > 100);
-    compare_walk<TestType, screen_linear>(soup, other, s);
+    // (screen_linear changes only the weights, not the depth test: it is compared with
+    // depth_less, here in the viewport case and in the span and edge cases)
     s.clear_depth = 1.0f;
     compare_walk<TestType>(mesh{}, other, s);
 }
@@ -224,6 +235,7 @@ TEST_CASE("SIMD walker: viewports smaller than the target, no depth target", "[s
         s.perspective_camera = true;
         REQUIRE(changed_pixels(compare_walk<depth_less>(soup, soup, s)) > 300);
         compare_walk<depth_greater>(soup, rects, s);
+        compare_walk<depth_less, screen_linear>(soup, rects, s); // perspective camera: the weights differ
         s.with_depth = false;
         compare_walk<depth_less>(soup, rects, s);
         s.perspective_camera = false;

@@ -17,6 +17,8 @@
 #include <sstream>
 #include <string>
 #include <tuple>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 using namespace illum;
@@ -145,29 +147,79 @@ auto math_policies() {
     return std::tuple{exact_math{}, fast_pow_math{}, schlick_math{}, table_pow_math<>{24.0},
                       rsqrt_newton_math{}, rsqrt_estimate_math{}, no_renormalize_math{}};
 }
-constexpr const char* math_names[] = {"exact", "fast_pow", "schlick", "table_pow", "rsqrt_newton", "rsqrt_estimate",
-                                      "no_renormalize"};
+template <class Math>
+const char* math_name() {
+    if constexpr (std::is_same_v<Math, exact_math>) return "exact";
+    else if constexpr (std::is_same_v<Math, fast_pow_math>) return "fast_pow";
+    else if constexpr (std::is_same_v<Math, schlick_math>) return "schlick";
+    else if constexpr (std::is_same_v<Math, table_pow_math<>>) return "table_pow";
+    else if constexpr (std::is_same_v<Math, rsqrt_newton_math>) return "rsqrt_newton";
+    else if constexpr (std::is_same_v<Math, rsqrt_estimate_math>) return "rsqrt_estimate";
+    else return "no_renormalize";
+}
 
+/// The grid's rows are every (model, math policy) pair; the light set and the viewer rotate
+/// with the row, so that every pair of values of any two of the four factors meets in some
+/// row (a pairwise covering, checked by covers_every_pair below). The full product of 4
+/// light sets, 4 models, 2 viewers and 7 math policies would compile 224 shaders, each for
+/// the scalar and the batch path (4 minutes of g++ -O3 per build of this file); the covering
+/// compiles 28.
+constexpr std::size_t light_set_of(std::size_t model, std::size_t math, std::size_t sets) { return (model + math) % sets; }
+constexpr std::size_t viewer_of(std::size_t model, std::size_t math, std::size_t viewers) {
+    return (math + model / 2) % viewers;
+}
+
+template <std::size_t Sets, std::size_t Models, std::size_t Viewers, std::size_t Maths>
+constexpr bool covers_every_pair() {
+    bool sm[Sets][Models]{}, sv[Sets][Viewers]{}, sk[Sets][Maths]{}, mv[Models][Viewers]{}, vk[Viewers][Maths]{};
+    for (std::size_t m = 0; m < Models; ++m)
+        for (std::size_t k = 0; k < Maths; ++k) { // (model, math) is every row
+            const std::size_t l = light_set_of(m, k, Sets), v = viewer_of(m, k, Viewers);
+            sm[l][m] = sv[l][v] = sk[l][k] = mv[m][v] = vk[v][k] = true;
+        }
+    bool all = true;
+    for (std::size_t l = 0; l < Sets; ++l) {
+        for (std::size_t m = 0; m < Models; ++m) all = all && sm[l][m];
+        for (std::size_t v = 0; v < Viewers; ++v) all = all && sv[l][v];
+        for (std::size_t k = 0; k < Maths; ++k) all = all && sk[l][k];
+    }
+    for (std::size_t v = 0; v < Viewers; ++v) {
+        for (std::size_t m = 0; m < Models; ++m) all = all && mv[m][v];
+        for (std::size_t k = 0; k < Maths; ++k) all = all && vk[v][k];
+    }
+    return all;
+}
+
+template <std::size_t N, class F>
+void static_for(F&& f) {
+    [&]<std::size_t... I>(std::index_sequence<I...>) { (f(std::integral_constant<std::size_t, I>{}), ...); }(
+        std::make_index_sequence<N>{});
+}
+
+/// Compares batch and scalar shaders over the grid's rows; returns the report and counts
+/// the rows in `rows`.
 template <class B, class Models, class Viewers, class Maths>
-lane_report run_grid(const Models& models, const Viewers& viewers, const Maths& maths) {
+lane_report run_grid(const Models& models, const Viewers& viewers, const Maths& maths, std::size_t& rows) {
     const scene_points pts = make_points(3 * lanes_v<B> + 3); // the last batch is a padded tail
     lane_report report;
     const auto sets = light_sets();
-    auto for_each_indexed = [](const auto& tuple, auto&& f) {
-        std::apply([&](const auto&... e) { std::size_t i = 0; (f(e, i++), ...); }, tuple);
-    };
-    for_each_indexed(sets, [&](const auto& lights, std::size_t set_index) {
-        for_each_indexed(models, [&](const auto& model, std::size_t) {
-            for_each_indexed(viewers, [&](const auto& viewer, std::size_t viewer_index) {
-                for_each_indexed(maths, [&](const auto& math, std::size_t math_index) {
-                    const auto shade = make_shader(shiny_material, lights, model, viewer, math);
-                    const std::string label = std::string(model_name<std::remove_cvref_t<decltype(model)>>()) + " / " +
-                                              light_set_names[set_index] + " / " +
-                                              (viewer_index == 0 ? "infinite viewer" : "local viewer") + " / " +
-                                              math_names[math_index];
-                    compare_shader<B>(shade, pts, report, label);
-                });
-            });
+    constexpr std::size_t n_sets = std::tuple_size_v<decltype(sets)>, n_viewers = std::tuple_size_v<Viewers>;
+    rows = 0;
+    static_for<std::tuple_size_v<Models>>([&](auto m) {
+        static_for<std::tuple_size_v<Maths>>([&](auto k) {
+            constexpr std::size_t l = light_set_of(decltype(m)::value, decltype(k)::value, n_sets);
+            constexpr std::size_t v = viewer_of(decltype(m)::value, decltype(k)::value, n_viewers);
+            const auto& model = std::get<decltype(m)::value>(models);
+            const auto& viewer = std::get<v>(viewers);
+            const auto& math = std::get<decltype(k)::value>(maths);
+            const auto shade = make_shader(shiny_material, std::get<l>(sets), model, viewer, math);
+            const std::string label =
+                std::string(model_name<std::remove_cvref_t<decltype(model)>>()) + " / " + light_set_names[l] + " / " +
+                (std::is_same_v<std::remove_cvref_t<decltype(viewer)>, infinite_viewer> ? "infinite viewer"
+                                                                                         : "local viewer") +
+                " / " + math_name<std::remove_cvref_t<decltype(math)>>();
+            compare_shader<B>(shade, pts, report, label);
+            ++rows;
         });
     });
     return report;
@@ -340,20 +392,27 @@ TEMPLATE_TEST_CASE("safe_normalize on a batch equals the scalar one lane by lane
 }
 
 TEST_CASE("a batch shader equals the scalar shader lane by lane: every model, light kind, viewer, math policy", "[simd][shader]") {
+    STATIC_REQUIRE(covers_every_pair<4, 4, 2, 7>());
+    STATIC_REQUIRE(!covers_every_pair<4, 4, 2, 3>()); // the check can fail: 3 math rows miss light sets
+    std::size_t rows = 0;
     const lane_report report =
         run_grid<batch_f>(std::tuple{lambert{}, phong{}, blinn_phong{}, emissive{}},
-                          std::tuple{infinite_viewer{}, local_viewer{{0.5f, 0.5f, 4.f}}}, math_policies());
+                          std::tuple{infinite_viewer{}, local_viewer{{0.5f, 0.5f, 4.f}}}, math_policies(), rows);
     INFO(report.first);
-    CHECK(report.compared == 4 * 4 * 2 * 7 * (3 * lanes_v<batch_f> + 3) * 3 * 3);
+    CHECK(rows == 4 * 7);
+    CHECK(report.compared == rows * (3 * lanes_v<batch_f> + 3) * 3 * 3);
     CHECK(report.mismatches == 0);
 }
 
 TEST_CASE("a fixed_size_simd<float, 8> shader equals the scalar shader lane by lane", "[simd][shader]") {
+    // 2 models x 3 math policies: the six rows use every light set
+    std::size_t rows = 0;
     const lane_report report = run_grid<stdx::fixed_size_simd<float, 8>>(
         std::tuple{phong{}, blinn_phong{}}, std::tuple{local_viewer{{0.5f, 0.5f, 4.f}}},
-        std::tuple{exact_math{}, fast_pow_math{}, rsqrt_newton_math{}});
+        std::tuple{exact_math{}, fast_pow_math{}, rsqrt_newton_math{}}, rows);
     INFO(report.first);
-    CHECK(report.compared > 0);
+    CHECK(rows == 2 * 3);
+    CHECK(report.compared == rows * (3 * 8 + 3) * 3 * 3);
     CHECK(report.mismatches == 0);
 }
 

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <random>
 #include <tuple>
+#include <type_traits>
 #include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -72,7 +73,10 @@ int changed_pixels(const image<C>& f) {
     return n;
 }
 
-/// Vertex counts around the lane counts (3, 12, 15, 18, 33, 48, 51): tails of every length.
+/// Vertex counts around the lane counts (3, 12, 15, 18, 33, 48, 51): tails of every length,
+/// with the native batch (sequential and tiled) and, for exact math, fixed batches of 8 and 5
+/// lanes (the batch fill does not depend on the math policy; fixed-size renderers are the
+/// costliest to compile).
 template <class Interp, class Math = exact_math>
 void compare_vertex_counts(Math math = {}) {
     for (int triangles : {1, 4, 5, 6, 11, 16, 17}) {
@@ -81,8 +85,10 @@ void compare_vertex_counts(Math math = {}) {
         const image<C> reference = render<Interp, scalar_fragments>(m, {}, math);
         REQUIRE(changed_pixels(reference) > 20 * triangles);
         CHECK(same_bits(reference, render<Interp, simd_fragments<>>(m, {}, math)));
-        CHECK(same_bits(reference, render<Interp, simd_fragments<stdx::fixed_size_simd<float, 8>>>(m, {}, math)));
-        CHECK(same_bits(reference, render<Interp, simd_fragments<stdx::fixed_size_simd<float, 5>>>(m, {}, math)));
+        if constexpr (std::is_same_v<Math, exact_math>) {
+            CHECK(same_bits(reference, render<Interp, simd_fragments<stdx::fixed_size_simd<float, 8>>>(m, {}, math)));
+            CHECK(same_bits(reference, render<Interp, simd_fragments<stdx::fixed_size_simd<float, 5>>>(m, {}, math)));
+        }
         for (unsigned threads : {2u, 3u})
             CHECK(same_bits(reference, render<Interp, simd_fragments<>>(m, tiled_execution{threads, 16}, math)));
     }

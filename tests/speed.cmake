@@ -2,19 +2,10 @@
 # sequential scalar reference.
 illum_add_test(execution_test)
 
-# SIMD fragments against the scalar reference: at the default ISA (4 lanes with SSE2) and, with
-# GCC, at -march=native (16 lanes with AVX-512). Both without FMA contraction, so the lanes run
-# the scalar path's IEEE operations and images must be bit-identical (see simd_raster.hpp).
-# Two translation units (the paths and the walker; simd_raster_common.hpp shared), so a parallel
-# build compiles the halves at once: as one file it was the last object of the sanitizer build.
-set(ILLUM_SIMD_RASTER_SOURCES simd_raster_test.cpp simd_raster_walker_test.cpp)
-illum_add_test(simd_raster_test ${ILLUM_SIMD_RASTER_SOURCES})
-set(ILLUM_SPEED_SIMD_TESTS simd_raster_test)
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  illum_add_test(simd_raster_native_test ${ILLUM_SIMD_RASTER_SOURCES})
-  target_compile_options(simd_raster_native_test PRIVATE -march=native -Wno-uninitialized)
-  list(APPEND ILLUM_SPEED_SIMD_TESTS simd_raster_native_test)
-endif()
-foreach(t ${ILLUM_SPEED_SIMD_TESTS})
-  target_compile_options(${t} PRIVATE -ffp-contract=off)
-endforeach()
+# SIMD fragments against the scalar reference: with GCC at -march=native (16 lanes with AVX-512,
+# 8 with AVX2; simd_raster_native_test), with clang at the default ISA (4 lanes with SSE2,
+# simd_raster_test, in scripts/test.sh under the sanitizers). Both without FMA contraction, so the
+# lanes run the scalar path's IEEE operations and images must be bit-identical (see
+# simd_raster.hpp). Two translation units (the paths and the walker; simd_raster_common.hpp
+# shared), so a parallel build compiles the halves at once.
+illum_add_simd_identity_test(simd_raster_test simd_raster_test.cpp simd_raster_walker_test.cpp GCC_NATIVE_ONLY)

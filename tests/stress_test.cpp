@@ -254,6 +254,9 @@ frame<C> render(const scene_desc& s) {
 }
 
 /// Renders `s` with its interpolator and overflow policy, executed by Exec with Fragments.
+/// SIMD fragments are compared on the Phong scenes only (the colour-varying batches are
+/// simd_raster_test's), so for them only phong_shading is instantiated: the caller checks
+/// s.interpolator == 2.
 template <Colour C, class Exec = sequential_execution, class Fragments = scalar_fragments, bool Clearing = false>
 frame<C> render_any(const scene_desc& s) {
     const auto by_overflow = [&]<class Interp>() {
@@ -263,10 +266,14 @@ frame<C> render_any(const scene_desc& s) {
         default: return render<C, Interp, divide_by_peak, Exec, Fragments, Clearing>(s);
         }
     };
-    switch (s.interpolator) {
-    case 0: return by_overflow.template operator()<flat_shading<>>();
-    case 1: return by_overflow.template operator()<gouraud_shading>();
-    default: return by_overflow.template operator()<phong_shading>();
+    if constexpr (!std::is_same_v<Fragments, scalar_fragments>) {
+        return by_overflow.template operator()<phong_shading>();
+    } else {
+        switch (s.interpolator) {
+        case 0: return by_overflow.template operator()<flat_shading<>>();
+        case 1: return by_overflow.template operator()<gouraud_shading>();
+        default: return by_overflow.template operator()<phong_shading>();
+        }
     }
 }
 

@@ -1,4 +1,4 @@
-// libFuzzer target: byte-decoded meshes, matrices, materials, lights, options and target sizes drawn by illum::renderer (float and double, every interpolator, overflow policy and depth test, sequential, tiled and SIMD fragments), aborting on a guard-pixel write, a NaN/Inf or out-of-range pixel, or a tiled or SIMD image that differs from the sequential scalar one.
+// libFuzzer target: byte-decoded meshes, matrices, materials, lights, options and target sizes drawn by illum::renderer (float and double, every interpolator and overflow policy, every depth test with Phong, sequential, tiled and SIMD fragments), aborting on a guard-pixel write, a NaN/Inf or out-of-range pixel, or a tiled or SIMD image that differs from the sequential scalar one.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -235,8 +235,10 @@ void compare_bits(const guarded_target<C>& reference, const guarded_target<C>& o
     }
 }
 
-/// simd_fragments batches only Phong fragments of a float shader; elsewhere it is the scalar
-/// program and a second comparison would test nothing.
+/// The harness compares simd_fragments with the scalar path for Phong of a float shader (its
+/// queue holds several fragments of one pixel, where the depth tests below matter most); the
+/// colour-varying batches (Gouraud, flat) are compared in simd_raster_test, which keeps the
+/// renderer instantiations of this file, its compile time, bounded.
 template <Colour C, class Interp>
 inline constexpr bool simd_batches = std::is_same_v<Interp, phong_shading> && std::is_same_v<typename C::value_type, float>;
 
@@ -291,8 +293,10 @@ void render(const fuzz::fuzz_scene<C>& scene, const draw_input& d, range_rule ru
     }
 }
 
-/// The depth tests other than LESS, drawn with the clamping policy (float only, to bound the
-/// number of renderer instantiations); index 0 is LESS, covered by every other path.
+/// The depth tests other than LESS, drawn with the clamping policy (float Phong only, to bound
+/// the number of renderer instantiations: the scalar walk's depth test is the same code for
+/// every interpolator, and Phong adds the SIMD queue); index 0 is LESS, covered by every other
+/// path.
 template <Colour C, class Interp>
 void by_depth(const fuzz::fuzz_scene<C>& scene, const draw_input& d, unsigned depth, const char* where) {
     switch (depth % 8u) {
@@ -310,7 +314,7 @@ void by_depth(const fuzz::fuzz_scene<C>& scene, const draw_input& d, unsigned de
 template <Colour C, class Interp>
 void by_overflow(const fuzz::fuzz_scene<C>& scene, const draw_input& d, unsigned policy, unsigned depth,
                  const char* where) {
-    if constexpr (std::is_same_v<typename C::value_type, float>)
+    if constexpr (std::is_same_v<typename C::value_type, float> && std::is_same_v<Interp, phong_shading>)
         if (depth % 8u != 0) return by_depth<C, Interp>(scene, d, depth, where);
     switch (policy % 3u) {
     case 0: render<C, Interp, clamp_overflow>(scene, d, range_rule::clamp01, where); break;
