@@ -13,8 +13,11 @@ cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=g++ 
 cmake --build build/release -j "$jobs"
 ctest --test-dir build/release -j "$jobs" --output-on-failure
 
-# -O1 without debug info: the sanitizers' usual level, and half the compile time of -O2 -g
-cmake -S . -B build/sanitize -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1" -DCMAKE_CXX_COMPILER=clang++ \
+# No debug info; -O0, half the compile time of -O1 (clang 14 with ASan + UBSan,
+# simd_raster_test.cpp: 77 s vs 153 s), except the frame-drawing tests and the fuzzers at -O1,
+# the sanitizers' usual level (tests/CMakeLists.txt, ILLUM_FRAME_TESTS_OPTIONS)
+cmake -S . -B build/sanitize -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O0" -DILLUM_FRAME_TESTS_OPTIONS=-O1 \
+      -DCMAKE_CXX_COMPILER=clang++ \
       -DILLUM_SANITIZE=ON -DILLUM_BUILD_TESTS=ON -DILLUM_BUILD_FUZZERS=ON -DILLUM_BUILD_BENCHMARKS=OFF -DILLUM_BUILD_EXAMPLES=OFF
 cmake --build build/sanitize -j "$jobs"
 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1 \

@@ -120,3 +120,18 @@ file(GLOB ILLUM_TEST_AREAS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
 foreach(area ${ILLUM_TEST_AREAS})
   include(${area})
 endforeach()
+
+# Compile options for the tests that draw many full frames and for the fuzzers, after the
+# build's own flags. scripts/test.sh's sanitizer build compiles at -O0 and passes -O1 here:
+# under ASan + UBSan at -O0 these ran for minutes (clang 14: execution_test 603 s,
+# simd_raster_test 388 s of test time), the fuzzers executed 2.7x fewer inputs, while every
+# other test ran in seconds and compiled in about half the time of -O1.
+set(ILLUM_FRAME_TESTS_OPTIONS "" CACHE STRING
+    "Extra compile options for the frame-drawing tests and the fuzzers (scripts/test.sh: -O1 under the sanitizers)")
+if(ILLUM_FRAME_TESTS_OPTIONS)
+  foreach(t execution_test simd_raster_test stress_test gallery_test accuracy_test fuzz_shading fuzz_raster fuzz_gl)
+    if(TARGET ${t})
+      target_compile_options(${t} PRIVATE ${ILLUM_FRAME_TESTS_OPTIONS})
+    endif()
+  endforeach()
+endif()
