@@ -63,20 +63,29 @@ struct frame {
     image<float> depth;
 };
 
+/// One frame of the test scene. With `clearing`, a clearing draw over a target of stale values
+/// (the clear values are the plain draw's starting values, so the frames must be the same);
+/// tiled, its workers draw in their tile stores, where whole batches are rewritten past a span.
 template <class Interp, class Fragments, class Lights, class ViewerT = infinite_viewer, class Math = exact_math,
           class Exec = sequential_execution, class ScreenInterp = perspective_correct>
 frame render(const Lights& lights, const mesh& m, bool with_depth, cull_mode cull, Exec exec = {}, Math math = {},
-             ViewerT viewer = {}) {
+             ViewerT viewer = {}, bool clearing = false) {
     const int width = 101, height = 67;
     renderer<C, Interp, blinn_phong, Lights, clamp_overflow, ViewerT, Math, ScreenInterp, depth_less, Exec, Fragments>
         r(lights, {}, viewer, math, {}, {}, exec);
     r.options().view = {0, 0, width, height};
     r.options().cull = cull;
-    frame f{image<C>(width, height, C{{0.25f, 0.5f, 0.75f}}), image<float>(width, height, 1.0f)};
+    const C background{{0.25f, 0.5f, 0.75f}};
+    frame f{image<C>(width, height, clearing ? C::gray_level(-7.0f) : background),
+            image<float>(width, height, clearing && with_depth ? 0.125f : 1.0f)};
     const glm::mat4 model_view = glm::translate(glm::mat4(1), glm::vec3(0.1f, -0.05f, -3.0f));
     const glm::mat4 projection = glm::perspective(glm::radians(50.0f), float(width) / float(height), 0.5f, 10.0f);
     const material<C> mat(C::gray_level(0.2f), C{{0.7f, 0.5f, 0.3f}}, C::gray_level(0.6f), 24.0f);
-    r.draw({f.colour.view(), with_depth ? f.depth.view() : image_view<float>{}}, m, mat, model_view, projection);
+    const render_target<C> target{f.colour.view(), with_depth ? f.depth.view() : image_view<float>{}};
+    if (clearing)
+        r.draw(target, m, mat, model_view, projection, clear_values<C>{background, 1.0f});
+    else
+        r.draw(target, m, mat, model_view, projection);
     return f;
 }
 

@@ -19,7 +19,8 @@ inline constexpr bool with_batch8 = std::is_same_v<Lights, all_lights> && std::i
                                     std::is_same_v<Math, exact_math> && std::is_same_v<ScreenInterp, perspective_correct>;
 
 /// scalar vs SIMD (native batch, and batch8 where with_batch8) for one configuration, over
-/// meshes x depth on/off x cull none/back, sequential and tiled.
+/// meshes x depth on/off x cull none/back, sequential and tiled, and tiled clearing draws (drawn
+/// in the workers' tile stores, whose batches are written whole past a span's end).
 template <class Interp, class Lights, class ViewerT = infinite_viewer, class Math = exact_math,
           class ScreenInterp = perspective_correct>
 void compare_paths(const Lights& lights, Math math = {}, ViewerT viewer = {}) {
@@ -43,6 +44,17 @@ void compare_paths(const Lights& lights, Math math = {}, ViewerT viewer = {}) {
                                                       tiled_execution, ScreenInterp>(
                                                    lights, meshes[mi], with_depth, cull, tiled_execution{threads, 16},
                                                    math, viewer)));
+                // tiles of 13 and 16: rows of a store that are not a multiple of the lanes
+                for (const tiled_execution exec : {tiled_execution{2, 13}, tiled_execution{1, 16}}) {
+                    INFO("clearing draw, tile " << exec.tile_size());
+                    CHECK(same_bits(reference, render<Interp, simd_fragments<>, Lights, ViewerT, Math,
+                                                      tiled_execution, ScreenInterp>(lights, meshes[mi], with_depth,
+                                                                                     cull, exec, math, viewer, true)));
+                    if constexpr (with_batch8<Lights, ViewerT, Math, ScreenInterp>)
+                        CHECK(same_bits(reference, render<Interp, simd_fragments<batch8>, Lights, ViewerT, Math,
+                                                          tiled_execution, ScreenInterp>(
+                                                       lights, meshes[mi], with_depth, cull, exec, math, viewer, true)));
+                }
             }
 }
 
@@ -141,28 +153,35 @@ TEST_CASE("SIMD colour fragments store what the scalar path stores under every o
 }
 
 TEST_CASE("the RGB lane store writes exactly the passing lanes, interleaved", "[simd_raster]") {
-    // With AVX-512, BMI2 and 16 native lanes store_rgb_lanes packs r, g, b into pixels; elsewhere
-    // it declines (returns false) and writes nothing, and colour_batch_fill stores lane by lane.
+    // With AVX-512, BMI2 and 16 native lanes store_rgb_lanes packs r, g, b into pixels, with AVX2
+    // and 8 native lanes it interleaves them (stored whole when all lanes pass, or, when `whole`
+    // allows, after a blend with the pixels' own values); elsewhere it declines (returns false)
+    // and writes nothing, and colour_batch_fill stores lane by lane. Either way the pixels of
+    // lanes that fail keep their values, whole or not.
     const batch_f r([](auto i) { return float(i) + 0.25f; }), g([](auto i) { return float(i) * 2.0f; }),
         b([](auto i) { return -float(i); });
-    for (const unsigned keep : {0xffffu, 0x0001u, 0x8000u, 0xa5c3u, 0x7ffeu}) {
-        C pixels[18];
-        for (C& p : pixels) p = C::gray_level(99.0f);
-        batch_f::mask_type pass(false);
-        for (std::size_t i = 0; i < batch_f::size(); ++i) pass[i] = (keep >> i) & 1u;
-        const bool stored = detail::store_rgb_lanes(&pixels[1], r, g, b, pass);
+    for (const bool whole : {false, true})
+        for (const unsigned keep : {0xffffu, 0x0001u, 0x8000u, 0x0080u, 0x00ffu, 0xa5c3u, 0x7ffeu, 0x0000u}) {
+            C pixels[18];
+            for (std::size_t i = 0; i < 18; ++i) pixels[i] = C::gray_level(99.0f + float(i));
+            batch_f::mask_type pass(false);
+            for (std::size_t i = 0; i < batch_f::size(); ++i) pass[i] = (keep >> i) & 1u;
+            const bool stored = detail::store_rgb_lanes(&pixels[1], r, g, b, pass, whole);
 #if defined(__AVX512F__) && defined(__BMI2__)
-        CHECK(stored == (batch_f::size() == 16));
+            CHECK(stored == (batch_f::size() == 16));
+#elif defined(__AVX2__)
+            CHECK(stored == (batch_f::size() == 8));
 #endif
-        INFO("keep " << keep);
-        CHECK(pixels[0] == C::gray_level(99.0f)); // neighbours untouched
-        CHECK(pixels[17] == C::gray_level(99.0f));
-        for (std::size_t i = 0; i < 16; ++i) {
-            const bool written = stored && i < batch_f::size() && ((keep >> i) & 1u);
-            const C expected = written ? C{{float(i) + 0.25f, float(i) * 2.0f, -float(i)}} : C::gray_level(99.0f);
-            CHECK(pixels[1 + i] == expected);
+            INFO("keep " << keep << " whole " << whole);
+            CHECK(pixels[0] == C::gray_level(99.0f)); // neighbours untouched
+            CHECK(pixels[17] == C::gray_level(116.0f));
+            for (std::size_t i = 0; i < 16; ++i) {
+                const bool written = stored && i < batch_f::size() && ((keep >> i) & 1u);
+                const C expected =
+                    written ? C{{float(i) + 0.25f, float(i) * 2.0f, -float(i)}} : C::gray_level(100.0f + float(i));
+                CHECK(pixels[1 + i] == expected);
+            }
         }
-    }
 }
 
 TEST_CASE("the fragment queue stores in push order and flushes partial batches", "[simd_raster]") {

@@ -253,10 +253,15 @@ inline constexpr std::size_t max_tile_store_bytes = std::size_t(8) << 20;
 /// of stride S over the whole array: a tile's rows [y0, y0 + h) are then the consecutive runs
 /// [y * S + x0, y * S + x0 + w), all inside the array (indices below (rows_end - 1) * S +
 /// columns_end), and pixel arithmetic never leaves it. Only the current tile's runs are
-/// touched, so it stays in the core's cache.
+/// touched, so it stays in the core's cache. `overrun` pixels of padding follow the array, so
+/// a batched walk may read and write back whole batches that start in a tile's span and end
+/// past it (raster_context::rewritable_overrun): into the tile's next row, pixels of no
+/// current tile, or the padding, all of them this worker's alone.
 template <Colour C>
 class tile_store {
 public:
+    static constexpr int overrun = 64;
+
     /// Pixels of a store for a tile grid (tile size, last column and row end of the scissor).
     static std::size_t pixels_for(const tile_grid& grid) noexcept {
         return std::size_t(grid.y1 - 1) * std::size_t(grid.size) + std::size_t(grid.x1);
@@ -264,13 +269,12 @@ public:
     /// Whether a store for `grid` stays within max_tile_store_bytes.
     static bool fits(const tile_grid& grid, bool depth) noexcept {
         const std::size_t per_pixel = sizeof(C) + (depth ? sizeof(float) : 0);
-        return pixels_for(grid) <= max_tile_store_bytes / per_pixel;
+        return pixels_for(grid) + std::size_t(overrun) <= max_tile_store_bytes / per_pixel;
     }
 
     tile_store(const tile_grid& grid, bool depth)
         : size_(grid.size), rows_(int((pixels_for(grid) + std::size_t(grid.size) - 1) / std::size_t(grid.size))),
-          colour_(new C[std::size_t(rows_) * std::size_t(size_)]),
-          depth_(depth ? new float[std::size_t(rows_) * std::size_t(size_)] : nullptr) {}
+          colour_(new C[allocated()]), depth_(depth ? new float[allocated()] : nullptr) {}
 
     /// The buffers as a render target (see the layout above; only the current tile's pixels
     /// hold values).
@@ -298,6 +302,7 @@ public:
 
 private:
     std::size_t index(int x, int y) const noexcept { return std::size_t(y) * std::size_t(size_) + std::size_t(x); }
+    std::size_t allocated() const noexcept { return std::size_t(rows_) * std::size_t(size_) + std::size_t(overrun); }
     int size_, rows_;
     std::unique_ptr<C[]> colour_;
     std::unique_ptr<float[]> depth_;
@@ -428,6 +433,7 @@ void draw_tiled(unsigned threads, int tile, const Program& program, const Prepar
             scissored.column_end = std::min(scissored.column_begin + grid.size, grid.x1);
             scissored.row_begin = grid.y0 + ty * grid.size;
             scissored.row_end = std::min(scissored.row_begin + grid.size, grid.y1);
+            if (store) scissored.rewritable_overrun = tile_store<C>::overrun;
             const int x0 = scissored.column_begin, x1 = scissored.column_end;
             const int y0 = scissored.row_begin, y1 = scissored.row_end;
             if (store)

@@ -197,6 +197,11 @@ struct raster_context {
     cull_mode cull;
     bool ccw_is_front;
     bool top_rule; // top_left (true) or bottom_left (false)
+    /// Pixels past the end of any row span, up to the scissor's last column and this many
+    /// beyond, that a batched walk may read and write back unchanged (0: none; a worker's
+    /// tile_store, whose rows run on into each other and into padding, has some): lets a span's
+    /// last, partial batch of depth and colour be blended and stored whole.
+    int rewritable_overrun = 0;
 };
 
 inline void validate_options(const raster_options& o, int target_width, int target_height, const char* where) {

@@ -231,8 +231,11 @@ bool lane_walk_applies(const triangle_walk& walk, const fixed_triangle& tri, int
 /// integer edge values and fill rule of for_each_fragment, the same IEEE operations for
 /// b_i = float(e_i) / area, z, its clamp, the depth test and its write, and the weights. For
 /// every group of columns with a lane that passes, in row order and left to right, calls
-/// chunk(first pixel of the group, pass mask, weights). Depth is read and written only at
-/// columns of the row's span.
+/// chunk(first pixel of the group, pass mask, weights, whole), where `whole` says that all
+/// B::size() pixels from the first may be read and written back (lanes that do not pass
+/// unchanged): the group lies inside the row's span, or ctx.rewritable_overrun covers it.
+/// Depth is read and written only at columns of the row's span, or as a whole batch when
+/// `whole` (the pixels of lanes that do not pass get their own values back).
 template <class B, DepthTest Depth, Interpolation Interp, bool HasDepth, class Pixel, class Chunk>
 void walk_lanes(const raster_context& ctx, const triangle_walk& walk, const fixed_triangle& tri,
                 const render_target<Pixel>& target, const Chunk& chunk) {
@@ -252,6 +255,9 @@ void walk_lanes(const raster_context& ctx, const triangle_walk& walk, const fixe
     const std::array<B, 3> inv_w{B(walk.inv_w[0]), B(walk.inv_w[1]), B(walk.inv_w[2])};
     const B z0(walk.z[0]), z1(walk.z[1]), z2(walk.z[2]);
     const B depth_min(ctx.depth_min), depth_max(ctx.depth_max);
+    // a worker's tile store: every batch may be read and written back whole (past the span, the
+    // store's next row or its padding, which nothing else touches while the tile is drawn)
+    const bool overrun_rewritable = ctx.rewritable_overrun >= lanes;
 
     for (int row = tri.row_begin; row < tri.row_end; ++row) {
         int begin, end;
@@ -263,6 +269,7 @@ void walk_lanes(const raster_context& ctx, const triangle_walk& walk, const fixe
         for (int column = begin; column < end;
              column += lanes, e[0] += chunk_step[0], e[1] += chunk_step[1], e[2] += chunk_step[2]) {
             const int n = end - column < lanes ? end - column : lanes; // lanes inside the span
+            const bool whole = n == lanes || overrun_rewritable;
             // exact edge values as floats: float(e) >= bias <=> e >= bias (bias is 0 or 1, both
             // exact, and the conversion is monotonic)
             B f[3];
@@ -286,13 +293,13 @@ void walk_lanes(const raster_context& ctx, const triangle_walk& walk, const fixe
                 float* depth = depth_row + column;
                 // masked load and store: lanes past the span neither read nor write memory
                 B stored(0.0f);
-                if (n == lanes)
+                if (whole)
                     stored.copy_from(depth, stdx::element_aligned);
                 else
                     where(inside, stored).copy_from(depth, stdx::element_aligned);
                 pass = pass && depth_lanes<Depth>::pass(clamped, stored);
                 if (stdx::none_of(pass)) continue;
-                if (n == lanes) { // every lane in the span: the stored values kept, one whole store
+                if (whole) { // the stored values kept where lanes fail, one whole store
                     // (AVX2's masked store, vmaskmovps, took 4.1 ns in a loop on Zen 3 against
                     // 0.95 ns for a blend and a whole store; flat 20k 1 light 1 thread 1.07x
                     // faster, Gouraud 1.03x, docs/speed.md)
@@ -302,7 +309,7 @@ void walk_lanes(const raster_context& ctx, const triangle_walk& walk, const fixe
                     where(pass, clamped).copy_to(depth, stdx::element_aligned);
                 }
             }
-            chunk(colour_row + column, pass, Interp::weights(b, inv_w));
+            chunk(colour_row + column, pass, Interp::weights(b, inv_w), whole);
         }
     }
 }
@@ -343,7 +350,7 @@ struct phong_batch_fill {
                 }
                 walk_lanes<B, Depth, Interp, HasDepth>(
                     ctx, walk, tri, target,
-                    [&](Pixel* pixel, const typename B::mask_type& pass, const std::array<B, 3>& w) {
+                    [&](Pixel* pixel, const typename B::mask_type& pass, const std::array<B, 3>& w, bool) {
                         B value[components];
                         for (std::size_t k = 0; k < components; ++k)
                             value[k] = corner[0][k] * w[0] + corner[1][k] * w[1] + corner[2][k] * w[2];
@@ -393,10 +400,12 @@ inline constexpr colour_fragment colour_fragment_of<flat_shading<flat_normal::fi
 /// when the target has AVX-512 and BMI2 and B is 16 native lanes: the channels interleaved into
 /// three 16-float vectors (r0 g0 b0 r1 ...) by two-source permutes, stored under the pass mask
 /// widened to three bits a lane; when it has AVX2 and B is 8 native lanes: interleaved by
-/// permutes and blends and stored whole when every lane passes, else lane by lane; returns
-/// false (nothing stored) elsewhere.
+/// permutes and blends and stored whole when every lane passes, or when `whole` (all 8 pixels
+/// may be read and written back) after a blend with the pixels' own values where lanes fail,
+/// else lane by lane; returns false (nothing stored) elsewhere.
 template <class B, class Pixel>
-bool store_rgb_lanes(Pixel* pixel, const B& r, const B& g, const B& b, const typename B::mask_type& pass) noexcept {
+bool store_rgb_lanes(Pixel* pixel, const B& r, const B& g, const B& b, const typename B::mask_type& pass,
+                     bool whole = false) noexcept {
 #if defined(__AVX512F__) && defined(__BMI2__)
     if constexpr (B::size() == 16 && sizeof(Pixel) == 3 * sizeof(float) && requires(const B& v, const typename B::mask_type& m) {
                       static_cast<__m512>(v);
@@ -420,6 +429,7 @@ bool store_rgb_lanes(Pixel* pixel, const B& r, const B& g, const B& b, const typ
         const unsigned keep = static_cast<__mmask16>(std::experimental::__data(pass));
         const std::uint64_t wide = _pdep_u64(keep, 0x249249249249ull) * 7u; // bit i -> bits 3i .. 3i + 2
         float* out = reinterpret_cast<float*>(pixel);
+        (void)whole; // masked stores are fast where AVX-512 is
         for (int o = 0; o < 3; ++o) {
             const __m512 rg = _mm512_permutex2var_ps(vr, first(o), vg);
             const __m512 rgb = _mm512_permutex2var_ps(rg, second(o), vb);
@@ -431,22 +441,28 @@ bool store_rgb_lanes(Pixel* pixel, const B& r, const B& g, const B& b, const typ
 #if defined(__AVX2__)
     if constexpr (B::size() == 8 && sizeof(Pixel) == 3 * sizeof(float) && requires(const B& v) { static_cast<__m256>(v); }) {
         float* out = reinterpret_cast<float*>(pixel);
-        if (std::experimental::all_of(pass)) {
+        const bool all = std::experimental::all_of(pass);
+        if (all || whole) {
             // output float p = 8 o + j is channel p % 3 of lane p / 3: the three channels
             // permuted to lane p / 3, then blended by channel (immediate masks: bit j set where
-            // p % 3 is 1, for g, or 2, for b); three whole stores
+            // p % 3 is 1, for g, or 2, for b); three whole stores, after a blend with the
+            // pixels' own values by the pass mask permuted the same way when some lanes fail
+            // (AVX2's masked store is slow on Zen 3: these were 0.95-0.97x as fast; docs/speed.md)
             const __m256 vr = static_cast<__m256>(r), vg = static_cast<__m256>(g), vb = static_cast<__m256>(b);
-            const auto interleave = [&]<int G, int Bl>(__m256i lane) {
+            B passing(0.0f); // sign bit set in the lanes of pass: blendv's selector
+            where(pass, passing) = B(-1.0f);
+            const __m256 keep = static_cast<__m256>(passing);
+            const auto put = [&]<int G, int Bl>(float* at, __m256i lane) {
                 const __m256 rg = _mm256_blend_ps(_mm256_permutevar8x32_ps(vr, lane), _mm256_permutevar8x32_ps(vg, lane), G);
-                return _mm256_blend_ps(rg, _mm256_permutevar8x32_ps(vb, lane), Bl);
+                const __m256 rgb = _mm256_blend_ps(rg, _mm256_permutevar8x32_ps(vb, lane), Bl);
+                _mm256_storeu_ps(at, all ? rgb : _mm256_blendv_ps(_mm256_loadu_ps(at), rgb, _mm256_permutevar8x32_ps(keep, lane)));
             };
-            _mm256_storeu_ps(out, interleave.template operator()<0x92, 0x24>(_mm256_setr_epi32(0, 0, 0, 1, 1, 1, 2, 2)));
-            _mm256_storeu_ps(out + 8, interleave.template operator()<0x24, 0x49>(_mm256_setr_epi32(2, 3, 3, 3, 4, 4, 4, 5)));
-            _mm256_storeu_ps(out + 16, interleave.template operator()<0x49, 0x92>(_mm256_setr_epi32(5, 5, 6, 6, 6, 7, 7, 7)));
+            put.template operator()<0x92, 0x24>(out, _mm256_setr_epi32(0, 0, 0, 1, 1, 1, 2, 2));
+            put.template operator()<0x24, 0x49>(out + 8, _mm256_setr_epi32(2, 3, 3, 3, 4, 4, 4, 5));
+            put.template operator()<0x49, 0x92>(out + 16, _mm256_setr_epi32(5, 5, 6, 6, 6, 7, 7, 7));
             return true;
         }
-        // some lanes fail: 12 bytes a passing lane (masked stores for these were 0.95-0.97x as
-        // fast on Zen 3, whose vmaskmovps store is slow; docs/speed.md)
+        // some lanes fail and the pixels past the span are not ours: 12 bytes a passing lane
         alignas(32) float value[3][8];
         r.copy_to(value[0], std::experimental::vector_aligned);
         g.copy_to(value[1], std::experimental::vector_aligned);
@@ -457,7 +473,7 @@ bool store_rgb_lanes(Pixel* pixel, const B& r, const B& g, const B& b, const typ
         return true;
     }
 #endif
-    (void)pixel, (void)r, (void)g, (void)b, (void)pass;
+    (void)pixel, (void)r, (void)g, (void)b, (void)pass, (void)whole;
     return false;
 }
 
@@ -503,14 +519,14 @@ struct colour_batch_fill {
                     for (std::size_t ch = 0; ch < 3; ++ch) flat[ch] = overflow.map_lit(B(state.c[ch]));
                 walk_lanes<B, Depth, Interp, HasDepth>(
                     ctx, walk, tri, target,
-                    [&](Pixel* pixel, const typename B::mask_type& pass, const std::array<B, 3>& w) {
+                    [&](Pixel* pixel, const typename B::mask_type& pass, const std::array<B, 3>& w, bool whole) {
                         if constexpr (lane_colours) {
                             if constexpr (kind == colour_fragment::interpolated) {
                                 B c[3];
                                 for (std::size_t ch = 0; ch < 3; ++ch)
                                     c[ch] = overflow.map_lit(corner[0][ch] * w[0] + corner[1][ch] * w[1] + corner[2][ch] * w[2]);
-                                if (store_rgb_lanes(pixel, c[0], c[1], c[2], pass)) return;
-                            } else if (store_rgb_lanes(pixel, flat[0], flat[1], flat[2], pass)) {
+                                if (store_rgb_lanes(pixel, c[0], c[1], c[2], pass, whole)) return;
+                            } else if (store_rgb_lanes(pixel, flat[0], flat[1], flat[2], pass, whole)) {
                                 return;
                             }
                         }
