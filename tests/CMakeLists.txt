@@ -11,9 +11,18 @@ illum_project_options(illum_catch_main)
 # compiles in 17 s instead of 40 s (g++ -O3) and 52 s (clang -O1 with ASan + UBSan).
 target_compile_options(illum_catch_main PRIVATE -O0)
 
-# illum_add_test(<name> [sources...] [LIBS libs...]): a Catch2 executable registered with ctest.
+# Compile options for the tests that draw many full frames (FRAMES below) and for the
+# fuzzers, after the build's own flags. scripts/test.sh's sanitizer build compiles at -O0 and
+# passes -O1 here: under ASan + UBSan at -O0 these ran for minutes (clang 14: execution_test
+# 603 s, simd_raster_test 388 s of test time), the fuzzers executed 2.7x fewer inputs, while
+# every other test ran in seconds and compiled in about half the time of -O1.
+set(ILLUM_FRAME_TESTS_OPTIONS "" CACHE STRING
+    "Extra compile options for the frame-drawing tests and the fuzzers (scripts/test.sh: -O1 under the sanitizers)")
+
+# illum_add_test(<name> [sources...] [LIBS libs...] [FRAMES]): a Catch2 executable registered
+# with ctest. FRAMES: it draws many full frames, so it gets ILLUM_FRAME_TESTS_OPTIONS.
 function(illum_add_test name)
-  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "FRAMES" "" "LIBS" ${ARGN})
   set(sources ${ARG_UNPARSED_ARGUMENTS})
   if(NOT sources)
     set(sources ${name}.cpp)
@@ -21,30 +30,38 @@ function(illum_add_test name)
   add_executable(${name} ${sources})
   target_link_libraries(${name} PRIVATE illum_catch_main ${ARG_LIBS})
   illum_project_options(${name})
+  if(ARG_FRAMES AND ILLUM_FRAME_TESTS_OPTIONS)
+    target_compile_options(${name} PRIVATE ${ILLUM_FRAME_TESTS_OPTIONS})
+  endif()
   catch_discover_tests(${name} TEST_PREFIX "${name}:" DISCOVERY_TIMEOUT 60)
 endfunction()
 
-# illum_add_simd_identity_test(<name> [sources...] [INCLUDES dirs...] [GCC_NATIVE_ONLY]): a test
+# illum_add_simd_identity_test(<name> [sources...] [INCLUDES dirs...] [GCC_NATIVE_ONLY] [FRAMES]): a test
 # whose SIMD images must equal the scalar ones bit for bit, so it is built without FMA
 # contraction; at the default ISA as <name> and, with GCC, also at -march=native (16 float lanes
 # with AVX-512) as <name minus _test>_native_test. clang 14 is used at the default ISA only (see
 # simd.hpp). GCC_NATIVE_ONLY: with GCC only the native build, for the whole-renderer comparisons
 # that are the costliest files to compile (scripts/test.sh's clang build compiles them at the
-# default ISA, under the sanitizers); the lane-level tests keep both ISAs with GCC.
+# default ISA, under the sanitizers); the lane-level tests keep both ISAs with GCC. FRAMES as
+# for illum_add_test.
 function(illum_add_simd_identity_test name)
-  cmake_parse_arguments(ARG "GCC_NATIVE_ONLY" "" "INCLUDES" ${ARGN})
+  cmake_parse_arguments(ARG "GCC_NATIVE_ONLY;FRAMES" "" "INCLUDES" ${ARGN})
   set(sources ${ARG_UNPARSED_ARGUMENTS})
   if(NOT sources)
     set(sources ${name}.cpp)
   endif()
+  set(frames)
+  if(ARG_FRAMES)
+    set(frames FRAMES)
+  endif()
   set(targets)
   if(NOT (ARG_GCC_NATIVE_ONLY AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU"))
-    illum_add_test(${name} ${sources})
+    illum_add_test(${name} ${sources} ${frames})
     list(APPEND targets ${name})
   endif()
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     string(REGEX REPLACE "_test$" "" stem ${name})
-    illum_add_test(${stem}_native_test ${sources})
+    illum_add_test(${stem}_native_test ${sources} ${frames})
     target_compile_options(${stem}_native_test PRIVATE -march=native -Wno-uninitialized)
     list(APPEND targets ${stem}_native_test)
   endif()
@@ -120,18 +137,3 @@ file(GLOB ILLUM_TEST_AREAS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
 foreach(area ${ILLUM_TEST_AREAS})
   include(${area})
 endforeach()
-
-# Compile options for the tests that draw many full frames and for the fuzzers, after the
-# build's own flags. scripts/test.sh's sanitizer build compiles at -O0 and passes -O1 here:
-# under ASan + UBSan at -O0 these ran for minutes (clang 14: execution_test 603 s,
-# simd_raster_test 388 s of test time), the fuzzers executed 2.7x fewer inputs, while every
-# other test ran in seconds and compiled in about half the time of -O1.
-set(ILLUM_FRAME_TESTS_OPTIONS "" CACHE STRING
-    "Extra compile options for the frame-drawing tests and the fuzzers (scripts/test.sh: -O1 under the sanitizers)")
-if(ILLUM_FRAME_TESTS_OPTIONS)
-  foreach(t execution_test simd_raster_test stress_test gallery_test accuracy_test fuzz_shading fuzz_raster fuzz_gl)
-    if(TARGET ${t})
-      target_compile_options(${t} PRIVATE ${ILLUM_FRAME_TESTS_OPTIONS})
-    endif()
-  endforeach()
-endif()

@@ -18,7 +18,8 @@ if(ILLUM_BUILD_FUZZERS)
       endif()
       add_executable(${name} fuzz/${name}.cpp)
       target_link_libraries(${name} PRIVATE illum::illum)
-      target_compile_options(${name} PRIVATE -Wall -Wextra -Wpedantic -Wshadow ${ILLUM_FUZZ_FLAGS})
+      target_compile_options(${name} PRIVATE -Wall -Wextra -Wpedantic -Wshadow ${ILLUM_FUZZ_FLAGS}
+                                           ${ILLUM_FRAME_TESTS_OPTIONS})
       target_link_options(${name} PRIVATE ${ILLUM_FUZZ_FLAGS})
       # New inputs go to a build-tree corpus (first directory); the committed seeds are read only.
       set(work ${CMAKE_CURRENT_BINARY_DIR}/fuzz/${short})

@@ -116,23 +116,24 @@ frame render_walk(const mesh& first, const mesh& second, const walk_setup& s) {
     return f;
 }
 
-/// Depth tests whose walks are also compared with 8 and 16 fixed lanes (Phong). The lane
-/// count and the depth function are independent parts of the walker (the depth test is
-/// depth_lanes<Depth>::pass on whole batches), so two functions, one of them the walks of
-/// every case below, cover their pairs; the fixed-size batches are the costliest renderers to
-/// compile (each of the 8 depth functions with both widths and both interpolations would be
-/// 32 of them).
+/// The depth tests under which every walked program and lane count is compared: flat as well
+/// as Phong and Gouraud, and Phong also with 8 and 16 fixed lanes; the other depth tests walk
+/// Phong and Gouraud with the native batch. Lane count, program and depth function are
+/// independent parts of the walker (the depth test is depth_lanes<Depth>::pass on whole
+/// batches), so two depth functions, LESS being the one of every other case in this file,
+/// cover the pairs; the fixed-size renderers are the costliest to compile (all 8 depth
+/// functions with both widths and both interpolations would be 32 of them).
 template <class Depth>
-inline constexpr bool with_fixed_lanes = std::is_same_v<Depth, depth_less> || std::is_same_v<Depth, depth_lequal>;
+inline constexpr bool fully_walked = std::is_same_v<Depth, depth_less> || std::is_same_v<Depth, depth_lequal>;
 
-/// scalar vs SIMD (native batch; for Phong and with_fixed_lanes<Depth> also 8 and 16 fixed
+/// scalar vs SIMD (the native batch; for Phong under fully_walked<Depth> also 8 and 16 fixed
 /// lanes) for one depth test, setup and interpolator; returns the reference frame.
 template <class Depth, class ScreenInterp, class Interp>
 frame compare_walk_of(const mesh& first, const mesh& second, const walk_setup& s) {
     INFO((std::is_same_v<Interp, phong_shading> ? "Phong" : std::is_same_v<Interp, gouraud_shading> ? "Gouraud" : "flat"));
     const frame reference = render_walk<Depth, scalar_fragments, ScreenInterp, Interp>(first, second, s);
     CHECK(same_bits(reference, render_walk<Depth, simd_fragments<>, ScreenInterp, Interp>(first, second, s)));
-    if constexpr (std::is_same_v<Interp, phong_shading> && with_fixed_lanes<Depth>) {
+    if constexpr (std::is_same_v<Interp, phong_shading> && fully_walked<Depth>) {
         CHECK(same_bits(reference, render_walk<Depth, simd_fragments<stdx::fixed_size_simd<float, 8>>, ScreenInterp,
                                                Interp>(first, second, s)));
         CHECK(same_bits(reference, render_walk<Depth, simd_fragments<stdx::fixed_size_simd<float, 16>>, ScreenInterp,
@@ -141,13 +142,13 @@ frame compare_walk_of(const mesh& first, const mesh& second, const walk_setup& s
     return reference;
 }
 
-/// compare_walk_of for the three walked programs: Phong (queued fragments), Gouraud and flat
-/// (colour varyings; flat, which takes Gouraud's batched program with a triangle colour, for
-/// the with_fixed_lanes depth tests); returns Phong's reference frame.
+/// compare_walk_of for the walked programs: Phong (queued fragments) and Gouraud (colour
+/// varyings) always, flat (Gouraud's batched program with the triangle's colour) under
+/// fully_walked<Depth>; returns Phong's reference frame.
 template <class Depth, class ScreenInterp = perspective_correct>
 frame compare_walk(const mesh& first, const mesh& second, const walk_setup& s) {
     compare_walk_of<Depth, ScreenInterp, gouraud_shading>(first, second, s);
-    if constexpr (with_fixed_lanes<Depth>) compare_walk_of<Depth, ScreenInterp, flat_shading<>>(first, second, s);
+    if constexpr (fully_walked<Depth>) compare_walk_of<Depth, ScreenInterp, flat_shading<>>(first, second, s);
     return compare_walk_of<Depth, ScreenInterp, phong_shading>(first, second, s);
 }
 
