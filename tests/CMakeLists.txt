@@ -103,6 +103,45 @@ foreach(header ${ILLUM_PUBLIC_HEADERS})
   set_tests_properties(header:${header} PROPERTIES LABELS no_sanitize)
 endforeach()
 
+# Every public header together, at -Wpedantic, at the default ISA and -march=native (which
+# selects the intrinsic paths: F16C, AVX2, AVX-512), with this build's compiler and, when
+# installed, the other of g++ / clang++ (clang 14's _cvtss_sh macro once warned in half.hpp).
+set(tu ${CMAKE_CURRENT_BINARY_DIR}/headers/all_headers.cpp)
+set(all_includes "")
+foreach(header ${ILLUM_PUBLIC_HEADERS})
+  if(NOT header MATCHES "/detail/")
+    string(APPEND all_includes "#include <${header}>\n")
+  endif()
+endforeach()
+file(WRITE ${tu}.in "${all_includes}int main() { return 0; }\n")
+configure_file(${tu}.in ${tu} COPYONLY)
+set(pedantic_compilers ${CMAKE_CXX_COMPILER})
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  find_program(ILLUM_OTHER_CXX NAMES clang++ clang++-14)
+else()
+  find_program(ILLUM_OTHER_CXX NAMES g++ g++-12)
+endif()
+if(ILLUM_OTHER_CXX)
+  list(APPEND pedantic_compilers ${ILLUM_OTHER_CXX})
+endif()
+set(glm_flags)
+foreach(dir ${ILLUM_GLM_INCLUDE})
+  list(APPEND glm_flags -I${dir})
+endforeach()
+foreach(cxx ${pedantic_compilers})
+  get_filename_component(cxx_name ${cxx} NAME)
+  foreach(isa default native)
+    set(isa_flag)
+    if(isa STREQUAL "native")
+      set(isa_flag -march=native)
+    endif()
+    add_test(NAME header_pedantic:${cxx_name}:${isa}
+             COMMAND ${cxx} -std=c++20 -fsyntax-only ${isa_flag} -Wall -Wextra -Wpedantic -Werror
+                     -I${PROJECT_SOURCE_DIR}/include ${glm_flags} ${tu})
+    set_tests_properties(header_pedantic:${cxx_name}:${isa} PROPERTIES LABELS no_sanitize)
+  endforeach()
+endforeach()
+
 # Compile-fail tests: each file must fail to compile with a message naming the unmet
 # requirement, given as "// expect: <regex>" in the file.
 file(GLOB ILLUM_COMPILE_FAIL ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/*.cpp)

@@ -119,7 +119,11 @@ struct half {
 private:
     static constexpr std::uint16_t from_float(float x) noexcept {
 #if defined(__F16C__)
-        if (!std::is_constant_evaluated()) return static_cast<std::uint16_t>(_cvtss_sh(x, _MM_FROUND_TO_NEAREST_INT));
+        // _mm_cvtps_ph rather than _cvtss_sh, whose clang 14 macro is a compound literal
+        // (-Wc99-extensions under -Wpedantic in the user's build)
+        if (!std::is_constant_evaluated())
+            return static_cast<std::uint16_t>(
+                _mm_extract_epi16(_mm_cvtps_ph(_mm_set_ss(x), _MM_FROUND_TO_NEAREST_INT), 0));
 #endif
         return detail::half_bits_from(x);
     }
