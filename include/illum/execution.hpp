@@ -284,9 +284,11 @@ public:
         return t;
     }
 
-    /// Sets tile [x0, x1) x [y0, y1) to the clear values (the runs between its rows too).
+    /// Sets tile [x0, x1) x [y0, y1) to the clear values (the runs between its rows too, and
+    /// the `overrun` pixels after its last row, so every pixel a whole batch reads holds a
+    /// value: within the array and its padding, as index(x1, y1 - 1) <= pixels_for(grid)).
     void clear(const clear_values<C>& values, int x0, int x1, int y0, int y1) const noexcept {
-        const std::size_t first = index(x0, y0), count = index(x1, y1 - 1) - first;
+        const std::size_t first = index(x0, y0), count = index(x1, y1 - 1) + std::size_t(overrun) - first;
         fill_run(colour_.get() + first, count, values.colour);
         if (depth_) fill_run(depth_.get() + first, count, values.depth);
     }

@@ -291,7 +291,8 @@ void walk_lanes(const raster_context& ctx, const triangle_walk& walk, const fixe
                 where(z > depth_max, clamped) = depth_max;
                 where(z < depth_min, clamped) = depth_min;
                 float* depth = depth_row + column;
-                // masked load and store: lanes past the span neither read nor write memory
+                // unless whole (see above), a masked load and store: lanes past the span neither
+                // read nor write memory
                 B stored(0.0f);
                 if (whole)
                     stored.copy_from(depth, stdx::element_aligned);
