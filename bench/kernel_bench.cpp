@@ -164,9 +164,8 @@ const batch_scene<B>& batch_points() {
     return s;
 }
 
-template <class Model, class Kind, std::size_t Lights, class Math>
+template <class Model, class Kind, std::size_t Lights, class Math, class B = batch_f>
 void bm_simd(benchmark::State& state) {
-    using B = batch_f;
     using C = rgb_f;
     const auto lights = make_lights<C, Kind>(std::make_index_sequence<Lights>{});
     const auto shade = make_shader(bench_material<C>(), lights, Model{}, infinite_viewer{}, make_math<Math>());
@@ -293,11 +292,14 @@ void register_scalar() {
     benchmark::RegisterBenchmark(name.c_str(), bm_scalar<T, C, Model, Kind, L, Math>);
 }
 
-template <class Model, class Kind, std::size_t L, class Math>
+/// simd<lanes>/... for the native batch; simd<lanes>x2/... for a batch_pair of it (two
+/// batches a shader call, simd_fragments<batch_f, 2>'s Phong shading).
+template <class Model, class Kind, std::size_t L, class Math, class B = batch_f>
 void register_simd() {
-    const std::string name = std::string("simd") + std::to_string(lanes_v<batch_f>) + "/" + name_of<Model>() + "/" + Kind::name +
-                             "/" + std::to_string(L) + "L/float/rgb/" + name_of<Math>();
-    benchmark::RegisterBenchmark(name.c_str(), bm_simd<Model, Kind, L, Math>);
+    const std::string lanes = std::to_string(lanes_v<batch_f>) + (std::is_same_v<B, batch_f> ? "" : "x2");
+    const std::string name = std::string("simd") + lanes + "/" + name_of<Model>() + "/" + Kind::name + "/" +
+                             std::to_string(L) + "L/float/rgb/" + name_of<Math>();
+    benchmark::RegisterBenchmark(name.c_str(), bm_simd<Model, Kind, L, Math, B>);
 }
 
 void register_all() {
@@ -395,6 +397,11 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark((std::string("peak/fma/simd") + std::to_string(lanes_v<batch_f>)).c_str(),
                                  bm_peak_fma);
     register_all();
+    // Blinn-Phong fast_pow on two interleaved batches (batch_pair), against the simd rows above
+    register_simd<blinn_phong, directional_kind, 1, fast_pow_math, batch_pair<batch_f>>();
+    register_simd<blinn_phong, directional_kind, 8, fast_pow_math, batch_pair<batch_f>>();
+    register_simd<blinn_phong, point_kind, 1, fast_pow_math, batch_pair<batch_f>>();
+    register_simd<blinn_phong, point_kind, 8, fast_pow_math, batch_pair<batch_f>>();
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
     benchmark::RunSpecifiedBenchmarks();

@@ -100,11 +100,14 @@ int main(int argc, char** argv) {
     for (const auto& t : {peer::tess_20k, peer::tess_200k}) {
         using illum::exact_math, illum::fast_pow_math, illum::scalar_fragments;
         using simd = illum::simd_fragments<>;
+        using simd2 = illum::simd_fragments<illum::batch_f, 2>; // Phong shaded two batches a call
         const auto mix8 = peer::light_setup::mix8;
         register_one<illum::phong_shading, scalar_fragments, exact_math>("glsl_blinn_phong", t, mix8, "scalar_exact");
         register_one<illum::phong_shading, simd, exact_math>("glsl_blinn_phong", t, mix8, "simd_exact");
         register_one<illum::phong_shading, scalar_fragments, fast_pow_math>("glsl_blinn_phong", t, mix8, "scalar_fast_pow");
         register_one<illum::phong_shading, simd, fast_pow_math>("glsl_blinn_phong", t, mix8, "simd_fast_pow");
+        register_one<illum::phong_shading, simd2, exact_math>("glsl_blinn_phong", t, mix8, "simd2_exact");
+        register_one<illum::phong_shading, simd2, fast_pow_math>("glsl_blinn_phong", t, mix8, "simd2_fast_pow");
         for (auto l : {peer::light_setup::dir1, mix8}) {
             register_one<illum::gouraud_shading, scalar_fragments, exact_math>("gl_smooth", t, l, "scalar_exact");
             register_one<illum::gouraud_shading, simd, exact_math>("gl_smooth", t, l, "simd_exact");

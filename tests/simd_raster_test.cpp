@@ -39,6 +39,16 @@ void compare_paths(const Lights& lights, Math math = {}, ViewerT viewer = {}) {
                     CHECK(same_bits(reference, render<Interp, simd_fragments<batch8>, Lights, ViewerT, Math,
                                                       sequential_execution, ScreenInterp>(lights, meshes[mi], with_depth,
                                                                                           cull, {}, math, viewer)));
+                // Phong fragments shaded two native batches a call (batch_pair), sequential and
+                // in tile stores
+                if constexpr (std::is_same_v<Interp, phong_shading> && with_batch8<Lights, ViewerT, Math, ScreenInterp>) {
+                    using interleaved = simd_fragments<batch_f, 2>;
+                    CHECK(same_bits(reference, render<Interp, interleaved, Lights, ViewerT, Math, sequential_execution,
+                                                      ScreenInterp>(lights, meshes[mi], with_depth, cull, {}, math, viewer)));
+                    CHECK(same_bits(reference, render<Interp, interleaved, Lights, ViewerT, Math, tiled_execution,
+                                                      ScreenInterp>(lights, meshes[mi], with_depth, cull,
+                                                                    tiled_execution{2, 13}, math, viewer, true)));
+                }
                 for (unsigned threads : {2u, 3u})
                     CHECK(same_bits(reference, render<Interp, simd_fragments<>, Lights, ViewerT, Math,
                                                       tiled_execution, ScreenInterp>(

@@ -309,7 +309,7 @@ TEMPLATE_TEST_CASE("fast_pow_math's polynomial step on a batch rounds as the sca
 }
 
 TEMPLATE_TEST_CASE("fast math policies on a batch equal the scalar policies lane by lane", "[simd][fast_math]", batch_f,
-                   (stdx::fixed_size_simd<float, 8>)) {
+                   (stdx::fixed_size_simd<float, 8>), batch_pair<batch_f>) {
     using B = TestType;
     constexpr std::size_t lanes = lanes_v<B>;
     lane_report report;
@@ -413,6 +413,20 @@ TEST_CASE("a fixed_size_simd<float, 8> shader equals the scalar shader lane by l
     INFO(report.first);
     CHECK(rows == 2 * 3);
     CHECK(report.compared == rows * (3 * 8 + 3) * 3 * 3);
+    CHECK(report.mismatches == 0);
+}
+
+TEST_CASE("a batch_pair shader (two native batches a call) equals the scalar shader lane by lane", "[simd][shader]") {
+    // simd_fragments<batch_f, 2>'s Phong shading: 2 models x 3 math policies, every light set
+    using P = batch_pair<batch_f>;
+    STATIC_REQUIRE(BatchScalar<P> && lanes_v<P> == 2 * lanes_v<batch_f>);
+    std::size_t rows = 0;
+    const lane_report report =
+        run_grid<P>(std::tuple{phong{}, blinn_phong{}}, std::tuple{infinite_viewer{}},
+                    std::tuple{exact_math{}, fast_pow_math{}, rsqrt_newton_math{}}, rows);
+    INFO(report.first);
+    CHECK(rows == 2 * 3);
+    CHECK(report.compared == rows * (3 * lanes_v<P> + 3) * 3 * 3);
     CHECK(report.mismatches == 0);
 }
 

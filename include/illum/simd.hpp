@@ -109,6 +109,130 @@ struct ieee_access<std::experimental::simd<T, Abi>> {
 };
 } // namespace detail
 
+/// The lane mask of a batch_pair: one mask of B per half.
+template <class M>
+struct batch_pair_mask {
+    M lo, hi;
+    ILLUM_ALWAYS_INLINE friend batch_pair_mask operator&&(const batch_pair_mask& a, const batch_pair_mask& b) noexcept {
+        return {a.lo && b.lo, a.hi && b.hi};
+    }
+    ILLUM_ALWAYS_INLINE friend batch_pair_mask operator||(const batch_pair_mask& a, const batch_pair_mask& b) noexcept {
+        return {a.lo || b.lo, a.hi || b.hi};
+    }
+    ILLUM_ALWAYS_INLINE friend batch_pair_mask operator!(const batch_pair_mask& a) noexcept { return {!a.lo, !a.hi}; }
+};
+
+/// Two batches of B as one Scalar of 2 B::size() lanes: lanes [0, B::size()) in `lo`, the rest
+/// in `hi`, every operation applied to both halves in straight-line code. The shading chain of
+/// one batch (a point light's ~250 dependent instructions, the fast pow's two polynomials) is
+/// longer than what a core's scheduler holds, so one batch at a time leaves the FMA pipes
+/// idle; the two halves are independent chains interleaved instruction by instruction (Zen 3,
+/// AVX2, Blinn-Phong fast_pow kernel: 1.2-1.4x the points/s of one batch, docs/kernels.md).
+/// Each half runs exactly B's operations, so a pair gives the bits of two separate batches.
+/// Also the bit batches of the fast math policies (ieee_access), where B is an integer batch.
+template <class B>
+struct batch_pair {
+    using half_type = B;
+    using value_type = typename B::value_type;
+    using mask_type = batch_pair_mask<typename B::mask_type>;
+    B lo, hi;
+
+    batch_pair() = default;
+    ILLUM_ALWAYS_INLINE constexpr batch_pair(const B& l, const B& h) noexcept : lo(l), hi(h) {}
+    /// Every lane v.
+    template <class T>
+        requires std::is_arithmetic_v<T>
+    ILLUM_ALWAYS_INLINE constexpr batch_pair(T v) noexcept : lo(value_type(v)), hi(value_type(v)) {}
+    /// Lane i = gen(std::integral_constant<std::size_t, i>), as simd's generator constructor.
+    template <class G>
+        requires std::invocable<const G&, std::integral_constant<std::size_t, 0>>
+    ILLUM_ALWAYS_INLINE explicit batch_pair(const G& gen) noexcept
+        : lo([&](auto i) { return gen(i); }),
+          hi([&](auto i) { return gen(std::integral_constant<std::size_t, decltype(i)::value + B::size()>{}); }) {}
+    static constexpr std::size_t size() noexcept { return 2 * B::size(); }
+
+#define ILLUM_PAIR_OP(op)                                                                              \
+    ILLUM_ALWAYS_INLINE friend batch_pair operator op(const batch_pair& a, const batch_pair& b) noexcept { \
+        return {a.lo op b.lo, a.hi op b.hi};                                                           \
+    }
+    ILLUM_PAIR_OP(+)
+    ILLUM_PAIR_OP(-)
+    ILLUM_PAIR_OP(*)
+    ILLUM_PAIR_OP(/)
+    ILLUM_PAIR_OP(&)
+    ILLUM_PAIR_OP(|)
+#undef ILLUM_PAIR_OP
+#define ILLUM_PAIR_COMPARE(op)                                                                        \
+    ILLUM_ALWAYS_INLINE friend mask_type operator op(const batch_pair& a, const batch_pair& b) noexcept { \
+        return {a.lo op b.lo, a.hi op b.hi};                                                          \
+    }
+    ILLUM_PAIR_COMPARE(<)
+    ILLUM_PAIR_COMPARE(>)
+    ILLUM_PAIR_COMPARE(<=)
+    ILLUM_PAIR_COMPARE(>=)
+    ILLUM_PAIR_COMPARE(==)
+    ILLUM_PAIR_COMPARE(!=)
+#undef ILLUM_PAIR_COMPARE
+    ILLUM_ALWAYS_INLINE friend batch_pair operator-(const batch_pair& a) noexcept { return {-a.lo, -a.hi}; }
+    ILLUM_ALWAYS_INLINE friend batch_pair operator<<(const batch_pair& a, int n) noexcept { return {a.lo << n, a.hi << n}; }
+    ILLUM_ALWAYS_INLINE friend batch_pair operator>>(const batch_pair& a, int n) noexcept { return {a.lo >> n, a.hi >> n}; }
+    /// For exact_math, whose calls are unqualified after `using std::sqrt` / `using std::pow`.
+    ILLUM_ALWAYS_INLINE friend batch_pair sqrt(const batch_pair& a) noexcept {
+        return {std::experimental::sqrt(a.lo), std::experimental::sqrt(a.hi)};
+    }
+    ILLUM_ALWAYS_INLINE friend batch_pair pow(const batch_pair& a, const batch_pair& b) noexcept {
+        return {std::experimental::pow(a.lo, b.lo), std::experimental::pow(a.hi, b.hi)};
+    }
+    /// Lane i.
+    value_type operator[](std::size_t i) const noexcept { return i < B::size() ? lo[i] : hi[i - B::size()]; }
+};
+
+/// A pair of std::experimental::simd batches is a Scalar, with its halves' lane operations.
+template <std::floating_point T, class Abi>
+struct scalar_traits<batch_pair<std::experimental::simd<T, Abi>>> {
+    using B = std::experimental::simd<T, Abi>;
+    using batch = batch_pair<B>;
+    using mask = typename batch::mask_type;
+    using element = T;
+    static constexpr std::size_t lanes = batch::size();
+    using half = scalar_traits<B>;
+    ILLUM_ALWAYS_INLINE static batch select(const mask& m, const batch& a, const batch& b) noexcept {
+        return {half::select(m.lo, a.lo, b.lo), half::select(m.hi, a.hi, b.hi)};
+    }
+    ILLUM_ALWAYS_INLINE static batch max(const batch& a, const batch& b) noexcept { return {half::max(a.lo, b.lo), half::max(a.hi, b.hi)}; }
+    ILLUM_ALWAYS_INLINE static batch min(const batch& a, const batch& b) noexcept { return {half::min(a.lo, b.lo), half::min(a.hi, b.hi)}; }
+    ILLUM_ALWAYS_INLINE static batch abs(const batch& a) noexcept { return {half::abs(a.lo), half::abs(a.hi)}; }
+    ILLUM_ALWAYS_INLINE static batch sqrt(const batch& a) noexcept { return {half::sqrt(a.lo), half::sqrt(a.hi)}; }
+    ILLUM_ALWAYS_INLINE static batch positive_part(const batch& a) noexcept {
+        return {half::positive_part(a.lo), half::positive_part(a.hi)};
+    }
+    ILLUM_ALWAYS_INLINE static bool any(const mask& m) noexcept { return half::any(m.lo) || half::any(m.hi); }
+    ILLUM_ALWAYS_INLINE static bool all(const mask& m) noexcept { return half::all(m.lo) && half::all(m.hi); }
+};
+static_assert(Scalar<batch_pair<batch_f>> && BatchScalar<batch_pair<batch_f>>);
+
+namespace detail {
+/// Bit access to a pair: the halves' bit access, as a pair of integer batches.
+template <class B>
+struct ieee_access<batch_pair<B>> {
+    using A = ieee_access<B>;
+    using batch = batch_pair<B>;
+    using bits = batch_pair<typename A::bits>;
+    ILLUM_ALWAYS_INLINE static bits to_bits(const batch& x) noexcept { return {A::to_bits(x.lo), A::to_bits(x.hi)}; }
+    ILLUM_ALWAYS_INLINE static batch from_bits(const bits& b) noexcept { return {A::from_bits(b.lo), A::from_bits(b.hi)}; }
+    ILLUM_ALWAYS_INLINE static bits to_index(const batch& x) noexcept { return {A::to_index(x.lo), A::to_index(x.hi)}; }
+    ILLUM_ALWAYS_INLINE static batch index_to_value(const bits& i) noexcept {
+        return {A::index_to_value(i.lo), A::index_to_value(i.hi)};
+    }
+    ILLUM_ALWAYS_INLINE static batch gather(const float* table, const bits& i) noexcept {
+        return {A::gather(table, i.lo), A::gather(table, i.hi)};
+    }
+    ILLUM_ALWAYS_INLINE static batch fma(const batch& a, const batch& b, const batch& c) noexcept {
+        return {A::fma(a.lo, b.lo, c.lo), A::fma(a.hi, b.hi, c.hi)};
+    }
+};
+} // namespace detail
+
 /// Number of lanes of a scalar type (1 for float and double).
 template <class S>
 inline constexpr std::size_t lanes_v = scalar_traits<S>::lanes;

@@ -57,14 +57,20 @@ struct batched_vertex_lighting {
 /// lights_vertices_v), same bit-identity rule; other interpolators use the scalar program. B: any
 /// std::experimental::simd<float, Abi>; the default native_simd<float> has 4 lanes with
 /// SSE2, 8 with AVX2, 16 with AVX-512 (-march=native).
-template <class B = batch_f>
+/// Interleave (1 or 2): how many batches B of queued Phong fragments one shader call takes;
+/// with 2 it shades a batch_pair<B>, two independent chains interleaved instruction by
+/// instruction, which the core overlaps where one batch's chain alone is latency-bound (the
+/// same bits: each half runs B's operations). The walk and the vertex stage stay on B.
+template <class B = batch_f, std::size_t Interleave = 1>
 struct simd_fragments {
+    static_assert(Interleave == 1 || Interleave == 2, "simd_fragments: Interleave must be 1 or 2");
     static constexpr std::size_t lanes = B::size();
+    using shading_batch = std::conditional_t<Interleave == 2, batch_pair<B>, B>;
     template <class I, class Shader>
-    using program = typename detail::batched_program_for<I, Shader, B>::type;
+    using program = typename detail::batched_program_for<I, Shader, B, shading_batch>::type;
     using vertex_lighting = detail::batched_vertex_lighting<B>;
 };
 
-static_assert(FragmentPolicy<simd_fragments<>>);
+static_assert(FragmentPolicy<simd_fragments<>> && FragmentPolicy<simd_fragments<batch_f, 2>>);
 
 } // namespace illum

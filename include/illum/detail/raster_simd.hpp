@@ -19,17 +19,42 @@
 
 namespace illum::detail {
 
+/// A shading batch SB loaded from `lanes_v<SB>` consecutive floats and stored to them: B
+/// itself, or a batch_pair of B (two loads and stores). Element aligned: the queue's rows are
+/// `capacity` floats apart, which for odd lane counts (a fixed_size_simd<float, 5>) is not a
+/// multiple of the vector alignment.
+template <class SB>
+struct shading_lanes {
+    static SB load(const float* from) noexcept { return SB(from, std::experimental::element_aligned); }
+    static void store(const SB& v, float* to) noexcept { v.copy_to(to, std::experimental::element_aligned); }
+};
+template <class B>
+struct shading_lanes<batch_pair<B>> {
+    static batch_pair<B> load(const float* from) noexcept {
+        return {B(from, std::experimental::element_aligned), B(from + B::size(), std::experimental::element_aligned)};
+    }
+    static void store(const batch_pair<B>& v, float* to) noexcept {
+        v.lo.copy_to(to, std::experimental::element_aligned);
+        v.hi.copy_to(to + B::size(), std::experimental::element_aligned);
+    }
+};
+
 /// Covered, depth-passed fragments waiting to be shaded together: their interpolated Phong
 /// varyings (eye-space position and unnormalised normal), one aligned array per component
 /// (structure of arrays: a batch loads each with one vector load), and where their colours
-/// go. Room for two batches, so a SIMD span appends its lanes without a check per lane.
+/// go. The walk appends B's lanes, the shader takes SB's (`shade_lanes`: B itself, or a
+/// batch_pair of B, two interleaved chains); room for one shading batch and one walk batch
+/// more, so a SIMD span appends its lanes without a check per lane.
 /// Stored colours land in push order, so a pixel written twice keeps the later fragment's
 /// colour, exactly as with immediate stores.
-template <class Shader, class B>
+template <class Shader, class B, class SB = B>
 struct phong_fragment_queue {
     using batch = B;
+    using shading_batch = SB;
     static constexpr std::size_t lanes = B::size();
-    static constexpr std::size_t capacity = 2 * lanes;
+    static constexpr std::size_t shade_lanes = lanes_v<SB>;
+    static_assert(shade_lanes % lanes == 0);
+    static constexpr std::size_t capacity = shade_lanes + lanes;
     static constexpr std::size_t alignment = std::experimental::memory_alignment_v<B>;
     using varying = surface_point<float>;
     using colour_type = typename Shader::colour_type;
@@ -68,7 +93,7 @@ struct phong_fragment_queue {
     }
 
     /// Appends the lanes of `pass`, in lane order: component k of lane i is value[k][i], its
-    /// destination pixel + i (count < lanes). With AVX-512 and 16-lane native batches the kept
+    /// destination pixel + i (count < shade_lanes). With AVX-512 and 16-lane native batches the kept
     /// lanes are packed in registers (vcompressps / vpcompressq, register forms: their memory
     /// forms are microcoded on some cores) and stored whole past `count` (the queue has room for
     /// two batches); otherwise lane by lane through append().
@@ -103,18 +128,18 @@ struct phong_fragment_queue {
                std::size_t(std::experimental::find_last_set(pass)));
     }
 
-    /// Shades the first min(count, lanes) fragments as one batch (the same shader template on
-    /// batch_vec3<B>, the normal renormalised as phong_shading::fragment does), stores
-    /// overflow.map(colour) of each in order and moves the rest to the front. Lanes past
+    /// Shades the first min(count, shade_lanes) fragments as one batch SB (the same shader
+    /// template on batch_vec3<SB>, the normal renormalised as phong_shading::fragment does),
+    /// stores overflow.map(colour) of each in order and moves the rest to the front. Lanes past
     /// `count` repeat the last fragment. count must be > 0.
     template <class Overflow>
     void shade_batch(const Shader& shader, const Overflow& overflow) noexcept {
-        const std::size_t shaded_count = count < lanes ? count : lanes;
+        const std::size_t shaded_count = count < shade_lanes ? count : shade_lanes;
         for (std::size_t k = 0; k < components; ++k)
-            for (std::size_t i = count; i < lanes; ++i) component[k][i] = component[k][count - 1];
-        const auto load = [&](std::size_t k) { return B(component[k], std::experimental::element_aligned); };
-        const batch_vec3<B> p{load(0), load(1), load(2)};
-        const batch_vec3<B> n{load(3), load(4), load(5)};
+            for (std::size_t i = count; i < shade_lanes; ++i) component[k][i] = component[k][count - 1];
+        const auto load = [&](std::size_t k) { return shading_lanes<SB>::load(component[k]); };
+        const batch_vec3<SB> p{load(0), load(1), load(2)};
+        const batch_vec3<SB> n{load(3), load(4), load(5)};
         using M = std::remove_cvref_t<decltype(shader.math())>;
         const auto colour = [&] {
             if constexpr (M::renormalize)
@@ -123,24 +148,23 @@ struct phong_fragment_queue {
                 return shader(p, n);
         }();
         constexpr std::size_t channels = colour_type::channels;
-        alignas(alignment) float shaded[channels][lanes];
-        for (std::size_t ch = 0; ch < channels; ++ch)
-            colour.c[ch].copy_to(shaded[ch], std::experimental::element_aligned);
+        alignas(alignment) float shaded[channels][shade_lanes];
+        for (std::size_t ch = 0; ch < channels; ++ch) shading_lanes<SB>::store(colour.c[ch], shaded[ch]);
         for (std::size_t i = 0; i < shaded_count; ++i) {
             colour_type c{};
             for (std::size_t ch = 0; ch < channels; ++ch) c.c[ch] = shaded[ch][i];
             *destination[i] = overflow.map(c);
         }
-        if (count > lanes) { // the second batch to the front, whole (fixed size: vector moves)
+        if (count > shade_lanes) { // the walk batch past it to the front, whole (fixed size: vector moves)
             for (std::size_t k = 0; k < components; ++k)
-                std::memcpy(component[k], component[k] + lanes, lanes * sizeof(float));
-            std::memcpy(destination, destination + lanes, lanes * sizeof(colour_type*));
+                std::memcpy(component[k], component[k] + shade_lanes, lanes * sizeof(float));
+            std::memcpy(destination, destination + shade_lanes, lanes * sizeof(colour_type*));
         }
         count -= shaded_count;
     }
 
-    /// Shades every queued fragment (batches of `lanes`, the last one partial) and empties the
-    /// queue.
+    /// Shades every queued fragment (batches of `shade_lanes`, the last one partial) and
+    /// empties the queue.
     template <class Overflow>
     void flush(const Shader& shader, const Overflow& overflow) noexcept {
         while (count > 0) shade_batch(shader, overflow);
@@ -356,26 +380,26 @@ struct phong_batch_fill {
                         for (std::size_t k = 0; k < components; ++k)
                             value[k] = corner[0][k] * w[0] + corner[1][k] * w[1] + corner[2][k] * w[2];
                         queue.append_lanes(pixel, value, pass);
-                        if (queue.count >= queue.lanes) queue.shade_batch(*program.shader, overflow);
+                        if (queue.count >= queue.shade_lanes) queue.shade_batch(*program.shader, overflow);
                     });
                 return;
             }
         }
         for_each_fragment<Depth, Interp, HasDepth>(ctx, tri, win, vars, target, [&](Pixel* pixel, const V& varying) {
             queue.push(pixel, varying);
-            if (queue.count == queue.lanes) queue.shade_batch(*program.shader, overflow);
+            if (queue.count == queue.shade_lanes) queue.shade_batch(*program.shader, overflow);
         });
     }
 };
 
-/// interpolator_program for phong_shading with a float shader, plus a fragment queue shaded
-/// a batch B at a time (raster.hpp's fill_with_program picks phong_batch_fill through
+/// interpolator_program for phong_shading with a float shader, plus a fragment queue filled
+/// a batch B at a time and shaded a batch SB at a time (raster.hpp's fill_with_program picks phong_batch_fill through
 /// `batched_fill`); `finish(overflow)` shades what is left and must follow the last
 /// triangle. Each copy has its own queue (copy it empty, one copy per thread).
-template <class Shader, class B>
+template <class Shader, class B, class SB = B>
 struct batched_phong_program : interpolator_program<phong_shading, Shader> {
     using batched_fill = phong_batch_fill;
-    mutable phong_fragment_queue<Shader, B> queue{};
+    mutable phong_fragment_queue<Shader, B, SB> queue{};
 
     template <class Overflow>
     void finish(const Overflow& overflow) const noexcept {
@@ -564,24 +588,24 @@ struct is_float_colour : std::false_type {};
 template <std::size_t N, alpha_channel A>
 struct is_float_colour<basic_color<float, N, A>> : std::true_type {};
 
-/// The raster program simd_fragments<B> gives interpolator I: batched_phong_program for
-/// phong_shading with a float shader (B's element type: fragments queued and shaded in
-/// batches); batched_colour_program for interpolators whose varying is a float colour
-/// (Gouraud, flat at a provoking vertex, user interpolators of that kind: the pixel walk in
-/// batches); interpolator_program otherwise.
-template <class I, class Shader, class B>
+/// The raster program simd_fragments<B, ...> gives interpolator I: batched_phong_program for
+/// phong_shading with a float shader (B's element type: fragments queued a batch B at a time
+/// and shaded a batch SB at a time); batched_colour_program for interpolators whose varying is
+/// a float colour (Gouraud, flat at a provoking vertex, user interpolators of that kind: the
+/// pixel walk in batches); interpolator_program otherwise.
+template <class I, class Shader, class B, class SB = B>
 struct batched_program_for {
     using type = interpolator_program<I, Shader>;
 };
-template <class I, class Shader, class B>
+template <class I, class Shader, class B, class SB>
     requires is_float_colour<interpolator_varying_t<I, Shader>>::value && std::is_same_v<element_t<B>, float>
-struct batched_program_for<I, Shader, B> {
+struct batched_program_for<I, Shader, B, SB> {
     using type = batched_colour_program<I, Shader, B>;
 };
-template <class Shader, class B>
+template <class Shader, class B, class SB>
     requires std::is_same_v<typename Shader::value_type, element_t<B>> && std::is_same_v<element_t<B>, float>
-struct batched_program_for<phong_shading, Shader, B> {
-    using type = batched_phong_program<Shader, B>;
+struct batched_program_for<phong_shading, Shader, B, SB> {
+    using type = batched_phong_program<Shader, B, SB>;
 };
 
 } // namespace illum::detail
