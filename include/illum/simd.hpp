@@ -127,7 +127,7 @@ struct batch_pair_mask {
 /// one batch (a point light's ~250 dependent instructions, the fast pow's two polynomials) is
 /// longer than what a core's scheduler holds, so one batch at a time leaves the FMA pipes
 /// idle; the two halves are independent chains interleaved instruction by instruction (Zen 3,
-/// AVX2, Blinn-Phong fast_pow kernel: 1.2-1.4x the points/s of one batch, docs/kernels.md).
+/// AVX2, Blinn-Phong fast_pow kernel: 1.2-2.0x the points/s of one batch, docs/kernels.md).
 /// Each half runs exactly B's operations, so a pair gives the bits of two separate batches.
 /// Also the bit batches of the fast math policies (ieee_access), where B is an integer batch.
 template <class B>

@@ -474,9 +474,12 @@ bool store_rgb_lanes(Pixel* pixel, const B& r, const B& g, const B& b, const typ
             // pixels' own values by the pass mask permuted the same way when some lanes fail
             // (AVX2's masked store is slow on Zen 3: these were 0.95-0.97x as fast; docs/speed.md)
             const __m256 vr = static_cast<__m256>(r), vg = static_cast<__m256>(g), vb = static_cast<__m256>(b);
-            B passing(0.0f); // sign bit set in the lanes of pass: blendv's selector
-            where(pass, passing) = B(-1.0f);
-            const __m256 keep = static_cast<__m256>(passing);
+            __m256 keep = _mm256_setzero_ps(); // blendv's selector: sign bit set in the lanes of pass
+            if (!all) {
+                B passing(0.0f);
+                where(pass, passing) = B(-1.0f);
+                keep = static_cast<__m256>(passing);
+            }
             const auto put = [&]<int G, int Bl>(float* at, __m256i lane) {
                 const __m256 rg = _mm256_blend_ps(_mm256_permutevar8x32_ps(vr, lane), _mm256_permutevar8x32_ps(vg, lane), G);
                 const __m256 rgb = _mm256_blend_ps(rg, _mm256_permutevar8x32_ps(vb, lane), Bl);
