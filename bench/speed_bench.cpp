@@ -10,7 +10,10 @@
 // A timed frame = renderer::draw with clear values (a clearing draw: colour and depth cleared as
 // glClear does, then the draw; with tiled_execution each tile is cleared, drawn and streamed
 // to the target by one thread, as llvmpipe bins glClear into its tiles); the first frame is
-// not timed. glibc's heap trimming is off (mallopt, as peer_bench does for llvmpipe).
+// not timed. Variants *_rgba8 draw into 8-bit RGBA pixels (renderer::draw into
+// render_target<rgba8>: shaded in rgb_f, quantised as each tile streams out), the format
+// llvmpipe renders and OSMesa copies to the caller; the others into rgb_f. glibc's heap
+// trimming is off (mallopt, as peer_bench does for llvmpipe).
 #include "peer.hpp"
 
 #include <illum/execution.hpp>
@@ -31,7 +34,9 @@ const illum::mesh& sphere_mesh(const peer::tessellation& t) {
     return t.stacks == peer::tess_200k.stacks ? m200k : m20k;
 }
 
-template <class Interp, class Fragments, class Math>
+/// Pixel: the colour target's pixels, rgb_f (as shaded, 12 bytes) or rgba8 (quantised as each
+/// tile streams out, 4 bytes: the format llvmpipe renders and OSMesa copies out).
+template <class Interp, class Fragments, class Math, class Pixel = illum::rgb_f>
 void frame(benchmark::State& state, peer::tessellation t, peer::light_setup lights, unsigned threads) {
     using C = illum::rgb_f;
     constexpr int width = 1920, height = 1080;
@@ -44,7 +49,7 @@ void frame(benchmark::State& state, peer::tessellation t, peer::light_setup ligh
         r(peer::illum_lights<float>(s), {}, {}, peer::make_math<Math>(s), {}, {}, illum::tiled_execution{threads, 64});
     r.options().view = {0, 0, width, height};
     r.options().cull = illum::cull_mode::back;
-    illum::image<C> colour(width, height, C::zero());
+    illum::image<Pixel> colour(width, height, Pixel{});
     illum::image<float> depth(width, height, 1.0f);
     const illum::material<C> mat = s.material<float>();
     const glm::mat4 model_view(s.model_view()), projection(s.projection(width, height));
@@ -62,27 +67,27 @@ void frame(benchmark::State& state, peer::tessellation t, peer::light_setup ligh
     state.counters["threads"] = double(threads);
 }
 
-template <class Interp, class Fragments, class Math>
+template <class Interp, class Fragments, class Math, class Pixel = illum::rgb_f>
 void register_one(const char* mode, peer::tessellation t, peer::light_setup l, const char* variant) {
     for (unsigned threads : {1u, 2u}) {
         const std::string name = std::string("illum/1920x1080/") + t.name + "/" + peer::name(l) + "/" + mode + "/t" +
                                  std::to_string(threads) + "/" + variant;
-        benchmark::RegisterBenchmark(name.c_str(), frame<Interp, Fragments, Math>, t, l, threads)
+        benchmark::RegisterBenchmark(name.c_str(), frame<Interp, Fragments, Math, Pixel>, t, l, threads)
             ->Unit(benchmark::kMillisecond)
             ->UseRealTime();
     }
 }
 
-/// The frame's clear alone (rgb_f colour + float depth, 12 + 4 bytes a pixel), to pair with
-/// peer_bench's clear_only (glClear + glFinish's copy of 8-bit RGBA).
+/// The frame's clear alone (Pixel colour + float depth: 12 + 4 bytes a pixel for rgb_f, 4 + 4
+/// for rgba8), to pair with peer_bench's clear_only (glClear + glFinish's copy of 8-bit RGBA).
+template <class Pixel>
 void clear_only(benchmark::State& state, unsigned threads) {
-    using C = illum::rgb_f;
     constexpr int width = 1920, height = 1080;
-    illum::image<C> colour(width, height, C::zero());
+    illum::image<Pixel> colour(width, height, Pixel{});
     illum::image<float> depth(width, height, 1.0f);
     for (auto _ : state) {
         illum::detail::parallel_for(threads, std::size_t(height), [&](std::size_t y) {
-            std::fill_n(colour.view().row(int(y)), width, C::zero());
+            std::fill_n(colour.view().row(int(y)), width, Pixel{});
             std::fill_n(depth.view().row(int(y)), width, 1.0f);
         });
         benchmark::DoNotOptimize(colour.data());
@@ -108,20 +113,31 @@ int main(int argc, char** argv) {
         register_one<illum::phong_shading, simd, fast_pow_math>("glsl_blinn_phong", t, mix8, "simd_fast_pow");
         register_one<illum::phong_shading, simd2, exact_math>("glsl_blinn_phong", t, mix8, "simd2_exact");
         register_one<illum::phong_shading, simd2, fast_pow_math>("glsl_blinn_phong", t, mix8, "simd2_fast_pow");
+        register_one<illum::phong_shading, simd2, fast_pow_math, illum::rgba8>("glsl_blinn_phong", t, mix8,
+                                                                             "simd2_fast_pow_rgba8");
         for (auto l : {peer::light_setup::dir1, mix8}) {
             register_one<illum::gouraud_shading, scalar_fragments, exact_math>("gl_smooth", t, l, "scalar_exact");
             register_one<illum::gouraud_shading, simd, exact_math>("gl_smooth", t, l, "simd_exact");
             register_one<illum::gouraud_shading, simd, fast_pow_math>("gl_smooth", t, l, "simd_fast_pow");
+            register_one<illum::gouraud_shading, simd, fast_pow_math, illum::rgba8>("gl_smooth", t, l,
+                                                                                   "simd_fast_pow_rgba8");
             register_one<illum::flat_shading<>, scalar_fragments, exact_math>("gl_flat", t, l, "scalar_exact");
             register_one<illum::flat_shading<>, simd, exact_math>("gl_flat", t, l, "simd_exact");
             register_one<illum::flat_shading<>, simd, fast_pow_math>("gl_flat", t, l, "simd_fast_pow");
+            register_one<illum::flat_shading<>, simd, fast_pow_math, illum::rgba8>("gl_flat", t, l,
+                                                                                  "simd_fast_pow_rgba8");
         }
     }
-    for (unsigned threads : {1u, 2u})
-        benchmark::RegisterBenchmark(("illum/1920x1080/clear_only/t" + std::to_string(threads)).c_str(), clear_only,
-                                     threads)
+    for (unsigned threads : {1u, 2u}) {
+        benchmark::RegisterBenchmark(("illum/1920x1080/clear_only/t" + std::to_string(threads)).c_str(),
+                                     clear_only<illum::rgb_f>, threads)
             ->Unit(benchmark::kMillisecond)
             ->UseRealTime();
+        benchmark::RegisterBenchmark(("illum/1920x1080/clear_only_rgba8/t" + std::to_string(threads)).c_str(),
+                                     clear_only<illum::rgba8>, threads)
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime();
+    }
     benchmark::AddCustomContext("simd_lanes", std::to_string(illum::simd_fragments<>::lanes));
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

@@ -514,3 +514,151 @@ TEST_CASE("clear values are checked before any pixel is written", "[execution][c
     CHECK_NOTHROW(r.draw({colour.view(), {}}, m, material<C>{}, glm::mat4(1), glm::mat4(1),
                          clear_values<C>{C{{-3.0f, 1e30f, 0}}, 0.0f})); // HDR and negative colours are stored as given
 }
+
+namespace {
+
+/// A clearing draw of `m` under keep_hdr with a material bright enough to overflow and a clear
+/// colour out of [0, 1], into a padded target of Pixel (rgb_f or rgba8): stale values around
+/// and between its rows (every pixel of the padding differs from what a draw could write).
+template <class Pixel, class Interp, class Fragments, class Exec>
+std::pair<std::vector<Pixel>, std::vector<float>> draw_hdr(const mesh& m, const clear_setup& s, Exec exec,
+                                                            const std::vector<Pixel>& stale_colours) {
+    renderer<C, Interp, blinn_phong, lights_t, keep_hdr, infinite_viewer, exact_math, perspective_correct, depth_less,
+             Exec, Fragments>
+        r(scene_lights(), {}, {}, {}, {}, {}, exec);
+    r.options().view = s.view;
+    r.options().cull = cull_mode::back;
+    const int stride = s.width + s.pad;
+    std::vector<Pixel> colour = stale_colours;
+    std::vector<float> depth(colour.size());
+    for (std::size_t i = 0; i < depth.size(); ++i) depth[i] = stale_depth(int(i % std::size_t(stride)), int(i / std::size_t(stride)));
+    const render_target<Pixel> target{image_view<Pixel>(colour.data(), s.width, s.height, stride),
+                                      s.with_depth ? image_view<float>(depth.data(), s.width, s.height, stride)
+                                                   : image_view<float>{}};
+    const glm::mat4 model_view = glm::translate(glm::mat4(1), glm::vec3(0.1f, -0.05f, -3.0f));
+    const glm::mat4 projection = glm::perspective(
+        glm::radians(50.0f), float(std::max(s.view.width, 1)) / float(std::max(s.view.height, 1)), 0.5f, 10.0f);
+    const material<C> bright(C::gray_level(0.4f), C{{2.5f, 1.2f, 0.6f}}, C::gray_level(1.5f), 12.0f);
+    r.draw(target, m, bright, model_view, projection, clear_values<C>{C{{-0.5f, 0.25f, 3.0f}}, 0.97f});
+    return {std::move(colour), std::move(depth)};
+}
+
+/// Tiled clearing draws into rgba8 pixels against to_rgba8 (encode_rgba8) of the sequential
+/// clearing draw into rgb_f: every pixel, the depths, and the padding left alone.
+template <class Interp, class Fragments>
+void check_rgba8(const clear_setup& s, std::initializer_list<std::pair<unsigned, int>> runs) {
+    const int stride = s.width + s.pad;
+    std::vector<C> stale_f(std::size_t(s.height) * std::size_t(stride));
+    std::vector<rgba8> stale_8(stale_f.size());
+    for (std::size_t i = 0; i < stale_f.size(); ++i) {
+        stale_f[i] = stale_colour(int(i % std::size_t(stride)), int(i / std::size_t(stride)));
+        stale_8[i] = rgba8{std::uint8_t(i), std::uint8_t(i / 256), 7, 9}; // alpha 9: no draw writes it
+    }
+    const std::vector<mesh> meshes = {uv_sphere(1.f, 12, 20), triangle_soup(7, 60)};
+    for (std::size_t mi = 0; mi < meshes.size(); ++mi) {
+        const mesh& m = meshes[mi];
+        const auto [ref_colour, ref_depth] = draw_hdr<C, Interp, Fragments>(m, s, sequential_execution{}, stale_f);
+        int lit_over = 0, negative = 0;
+        for (const C& c : ref_colour) {
+            lit_over += c[0] > 1.0f && c[2] < 3.0f; // a shaded pixel, not the clear colour
+            negative += c[0] < 0.0f;
+        }
+        // the encoding saturates above (shaded) and below (the clear colour around the sphere;
+        // the soup covers the viewport)
+        REQUIRE(lit_over > 100);
+        if (mi == 0) REQUIRE(negative > 100);
+        for (const auto& [threads, tile] : runs) {
+            INFO("threads " << threads << " tile " << tile << " depth " << s.with_depth << " pad " << s.pad);
+            const auto [colour, depth] = draw_hdr<rgba8, Interp, Fragments>(m, s, tiled_execution{threads, tile}, stale_8);
+            int wrong = 0, stale = 0;
+            for (std::size_t i = 0; i < colour.size(); ++i) {
+                const bool inside = int(i % std::size_t(stride)) < s.width;
+                if (inside)
+                    wrong += !(colour[i] == encode_rgba8(ref_colour[i]));
+                else
+                    stale += !(colour[i] == stale_8[i]);
+            }
+            CHECK(wrong == 0);
+            CHECK(stale == 0);
+            CHECK(std::memcmp(depth.data(), ref_depth.data(), depth.size() * sizeof(float)) == 0);
+        }
+    }
+}
+
+template <class Interp, class Fragments>
+void check_rgba8_setups() {
+    for (bool with_depth : {true, false}) {
+        clear_setup full;
+        full.with_depth = with_depth;
+        check_rgba8<Interp, Fragments>(full, {{1u, 16}, {2u, 64}, {3u, 13}});
+        clear_setup partial = full; // viewport partly outside the target: the rest is cleared encoded
+        partial.view = {-9, 11, 110, 60};
+        partial.pad = 5;
+        check_rgba8<Interp, Fragments>(partial, {{2u, 16}, {3u, 29}});
+    }
+}
+
+} // namespace
+
+TEST_CASE("a clearing draw into rgba8 pixels is encode_rgba8 of the draw into rgb_f: scalar fragments",
+          "[execution][clear][rgba8]") {
+    check_rgba8_setups<flat_shading<>, scalar_fragments>();
+    check_rgba8_setups<gouraud_shading, scalar_fragments>();
+    check_rgba8_setups<phong_shading, scalar_fragments>();
+}
+
+TEST_CASE("a clearing draw into rgba8 pixels is encode_rgba8 of the draw into rgb_f: SIMD fragments",
+          "[execution][clear][rgba8]") {
+    check_rgba8_setups<phong_shading, simd_fragments<>>();
+    check_rgba8_setups<gouraud_shading, simd_fragments<>>();
+}
+
+TEST_CASE("a clearing draw into rgba8 pixels uses tile stores beyond max_tile_store_bytes", "[execution][clear][rgba8]") {
+    // tile 1000 on 600 x 600 with depth: a store too large for an rgb_f target (tiles cleared in
+    // the target), still a store for rgba8, which has no rgb_f pixels to draw in otherwise
+    clear_setup big;
+    big.width = big.height = 600;
+    big.view = {0, 0, 600, 600};
+    REQUIRE_FALSE(detail::tile_store<C>::fits(detail::tile_grid{1000, 1, 1, 0, 0, 600, 600, -1}, true));
+    check_rgba8<phong_shading, simd_fragments<>>(big, {{2u, 1000}});
+}
+
+TEST_CASE("a clearing draw into rgba8 pixels with no triangles or an empty viewport clears to the encoded colour",
+          "[execution][clear][rgba8]") {
+    clear_setup s;
+    mesh none = uv_sphere(1.f, 4, 6);
+    none.indices.clear();
+    const rgba8 clear_8 = encode_rgba8(C{{-0.5f, 0.25f, 3.0f}});
+    REQUIRE(clear_8 == rgba8{0, 64, 255, 255});
+    std::vector<rgba8> stale(std::size_t(s.width) * std::size_t(s.height), rgba8{1, 2, 3, 4});
+    for (const viewport v : {viewport{0, 0, 123, 77}, viewport{200, 200, 50, 50}, viewport{10, 10, 0, 0}}) {
+        s.view = v;
+        INFO("viewport " << v.x << " " << v.y << " " << v.width << " " << v.height);
+        for (const mesh& m : {none, uv_sphere(1.f, 8, 12)}) {
+            if (v.x == 0 && v.width > 0 && !m.indices.empty()) continue; // the sphere is drawn
+            const auto [colour, depth] = draw_hdr<rgba8, gouraud_shading, simd_fragments<>>(m, s, tiled_execution{2, 16}, stale);
+            for (const rgba8& p : colour) REQUIRE(p == clear_8);
+            for (float d : depth) REQUIRE(d == 0.97f);
+        }
+    }
+}
+
+TEST_CASE("a clearing draw into rgba8 pixels checks clear values before any pixel is written",
+          "[execution][clear][rgba8][validation]") {
+    const mesh m = uv_sphere(1.f, 4, 6);
+    renderer<C, gouraud_shading, blinn_phong, lights_t, clamp_overflow, infinite_viewer, exact_math,
+             perspective_correct, depth_less, tiled_execution>
+        r(scene_lights(), {}, {}, {}, {}, {}, tiled_execution{2, 8});
+    r.options().view = {0, 0, 16, 16};
+    image<rgba8> colour(16, 16, rgba8{1, 2, 3, 4});
+    image<float> depth(16, 16, 0.5f);
+    CHECK_THROWS_WITH(r.draw({colour.view(), depth.view()}, m, material<C>{}, glm::mat4(1), glm::mat4(1),
+                             clear_values<C>{C{{std::nanf(""), 0, 0}}, 1.0f}),
+                      Catch::Contains("clear colour channels must be finite"));
+    image<float> small_depth(8, 16, 0.5f);
+    CHECK_THROWS_WITH(r.draw({colour.view(), small_depth.view()}, m, material<C>{}, glm::mat4(1), glm::mat4(1),
+                             clear_values<C>{}),
+                      Catch::Contains("depth view must be empty or the size of the colour view"));
+    colour.view().for_each([](const rgba8& p) { REQUIRE(p == rgba8{1, 2, 3, 4}); });
+    depth.view().for_each([](float d) { REQUIRE(d == 0.5f); });
+}

@@ -17,6 +17,7 @@
 #include <emmintrin.h>
 #endif
 
+#include "detail/rgba8_rows.hpp"
 #include "detail/worker_pool.hpp"
 #include "error.hpp"
 #include "interpolate.hpp"
@@ -293,11 +294,16 @@ public:
         if (depth_) fill_run(depth_.get() + first, count, values.depth);
     }
 
-    /// Copies tile [x0, x1) x [y0, y1) to the same pixels of `destination` (stream_copy).
-    void write_back(const render_target<C>& destination, int x0, int x1, int y0, int y1) const noexcept {
+    /// Copies tile [x0, x1) x [y0, y1) to the same pixels of `destination` (stream_copy), its
+    /// colours quantised by encode_rgba8 when the destination holds rgba8 pixels.
+    template <TargetPixel P>
+    void write_back(const render_target<P>& destination, int x0, int x1, int y0, int y1) const noexcept {
         const std::size_t n = std::size_t(x1 - x0);
         for (int y = y0; y < y1; ++y) {
-            stream_copy(destination.colour.row(y) + x0, colour_.get() + index(x0, y), n * sizeof(C));
+            if constexpr (std::is_same_v<P, C>)
+                stream_copy(destination.colour.row(y) + x0, colour_.get() + index(x0, y), n * sizeof(C));
+            else
+                stream_encode_rgba8(destination.colour.row(y) + x0, colour_.get() + index(x0, y), n);
             if (depth_) stream_copy(destination.depth.row(y) + x0, depth_.get() + index(x0, y), n * sizeof(float));
         }
     }
@@ -313,8 +319,8 @@ private:
 /// Clears the pixels of `target` outside ctx's scissor rectangle (all of them when it is
 /// empty), rows split over `threads`; nothing to do, and no thread started, when the scissor
 /// is the whole target.
-template <Colour C>
-void clear_outside_scissor(unsigned threads, const render_target<C>& target, const clear_values<C>& values,
+template <TargetPixel P, Colour C>
+void clear_outside_scissor(unsigned threads, const render_target<P>& target, const clear_values<C>& values,
                            const raster_context& ctx) {
     const int width = target.colour.width(), height = target.colour.height();
     const bool empty = ctx.column_begin >= ctx.column_end || ctx.row_begin >= ctx.row_end;
@@ -346,14 +352,20 @@ void finish_program(const Program& program, const Overflow& overflow) noexcept {
 /// Pixels outside the scissor are cleared first (clear_outside_scissor); every tile, with or
 /// without triangles, is cleared by the worker that takes it: in that worker's tile_store when
 /// the store fits (drawn there, its queued fragments finished, then streamed to the target),
-/// else in the target itself, just before its triangles.
-template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Prepare, class Overflow>
+/// else in the target itself, just before its triangles. An rgba8 target (P = rgba8) needs
+/// `clear` (not null): its tiles are always drawn in a tile_store and quantised as they are
+/// written back (tile_store::write_back).
+template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Prepare, class Overflow,
+          TargetPixel P>
 void draw_tiled(unsigned threads, int tile, const Program& program, const Prepare& prepare,
                 const raster_context& ctx, std::span<const clip_vertex<typename Program::varying>> vertices,
-                std::span<const std::uint32_t> indices, int provoking_slot,
-                const render_target<typename Program::colour_type>& target, const Overflow& overflow,
-                const clear_values<typename Program::colour_type>* clear = nullptr) {
+                std::span<const std::uint32_t> indices, int provoking_slot, const render_target<P>& target,
+                const Overflow& overflow, const clear_values<typename Program::colour_type>* clear = nullptr) {
     using C = typename Program::colour_type;
+    constexpr bool encoded = !std::is_same_v<P, C>;
+    static_assert(!encoded || std::is_same_v<P, rgba8>, "a target's pixels are the colour type or rgba8");
+    if constexpr (encoded)
+        if (!clear) return; // not reached: the renderer draws into rgba8 targets by clearing draws only
     if (clear) clear_outside_scissor(threads, target, *clear, ctx);
     if (ctx.column_begin >= ctx.column_end || ctx.row_begin >= ctx.row_end) return;
     const tile_grid grid = make_tile_grid(ctx, tile);
@@ -420,11 +432,16 @@ void draw_tiled(unsigned threads, int tile, const Program& program, const Prepar
     // phase 3: workers take tiles
     std::atomic<std::size_t> next{0};
     const unsigned workers = unsigned(std::min<std::size_t>(threads, tiles));
-    const bool stored = clear && tile_store<C>::fits(grid, !target.depth.empty());
+    // an rgba8 target is drawn in tile stores however large (its colours exist only there)
+    const bool stored = clear && (encoded || tile_store<C>::fits(grid, !target.depth.empty()));
     run_workers(workers, [&](unsigned) {
         Program local = program;
         const std::unique_ptr<tile_store<C>> store(stored ? new tile_store<C>(grid, !target.depth.empty()) : nullptr);
-        const render_target<C> drawn = store ? store->target() : target;
+        render_target<C> drawn;
+        if constexpr (encoded)
+            drawn = store->target();
+        else
+            drawn = store ? store->target() : target;
         for (;;) {
             const std::size_t k = next.fetch_add(1, std::memory_order_relaxed);
             if (k >= tiles) break;
@@ -440,8 +457,9 @@ void draw_tiled(unsigned threads, int tile, const Program& program, const Prepar
             const int y0 = scissored.row_begin, y1 = scissored.row_end;
             if (store)
                 store->clear(*clear, x0, x1, y0, y1);
-            else if (clear)
-                clear_rectangle(target, *clear, x0, x1, y0, y1);
+            else if constexpr (!encoded) {
+                if (clear) clear_rectangle(target, *clear, x0, x1, y0, y1);
+            }
             for (std::size_t i = start[k]; i < start[k + 1]; ++i) {
                 const std::size_t t = binned[i];
                 prepare(local, t);

@@ -94,29 +94,33 @@ struct rgba8 {
 };
 static_assert(sizeof(rgba8) == 4);
 
-/// Converts a float colour image to 8-bit RGBA (round to nearest, saturate). Gray is
-/// replicated, RGB gets alpha 255, spectra take their first three bands.
+/// One colour as 8-bit RGBA (to_unorm8 on each channel: saturate to [0, 1], round to
+/// nearest, NaN -> 0). Gray is replicated, RGB gets alpha 255, spectra take their first
+/// three bands; alpha comes from the colour's alpha channel where it has one.
+template <class T, std::size_t N, alpha_channel A>
+constexpr rgba8 encode_rgba8(const basic_color<T, N, A>& c) noexcept {
+    rgba8 p{};
+    if constexpr (N == 1) {
+        p.r = p.g = p.b = to_unorm8(c[0]);
+        p.a = 255;
+    } else if constexpr (N == 2) {
+        p.r = p.g = p.b = to_unorm8(c[0]);
+        p.a = A == alpha_channel::last ? to_unorm8(c[1]) : 255;
+    } else {
+        p.r = to_unorm8(c[0]);
+        p.g = to_unorm8(c[1]);
+        p.b = to_unorm8(c[2]);
+        p.a = (A == alpha_channel::last && N == 4) ? to_unorm8(c[3]) : 255;
+    }
+    return p;
+}
+
+/// Converts a float colour image to 8-bit RGBA, pixel by pixel with encode_rgba8.
 template <class T, std::size_t N, alpha_channel A>
 image<rgba8> to_rgba8(image_view<const basic_color<T, N, A>> src) {
     image<rgba8> out(src.width(), src.height());
     for (int y = 0; y < src.height(); ++y)
-        for (int x = 0; x < src.width(); ++x) {
-            const auto& c = src(x, y);
-            rgba8 p{};
-            if constexpr (N == 1) {
-                p.r = p.g = p.b = to_unorm8(c[0]);
-                p.a = 255;
-            } else if constexpr (N == 2) {
-                p.r = p.g = p.b = to_unorm8(c[0]);
-                p.a = A == alpha_channel::last ? to_unorm8(c[1]) : 255;
-            } else {
-                p.r = to_unorm8(c[0]);
-                p.g = to_unorm8(c[1]);
-                p.b = to_unorm8(c[2]);
-                p.a = (A == alpha_channel::last && N == 4) ? to_unorm8(c[3]) : 255;
-            }
-            out(x, y) = p;
-        }
+        for (int x = 0; x < src.width(); ++x) out(x, y) = encode_rgba8(src(x, y));
     return out;
 }
 

@@ -26,9 +26,19 @@ concept OverflowPolicy = Colour<C> && requires(const P& p, const C& c, image_vie
     p.resolve(view);
 };
 
+/// An overflow policy that needs no pass over the finished frame: it says so with
+/// `static constexpr bool per_pixel = true` (its resolve does nothing). Only such a policy can
+/// draw into a target that keeps no colours of its own type (render_target<rgba8>), where a
+/// frame pass (divide_by_peak's) would come after the pixels are quantised.
+template <class P, class C>
+concept PerPixelOverflow = OverflowPolicy<P, C> && requires {
+    requires P::per_pixel;
+};
+
 /// Clamp each lit channel to [0, maximum] and alpha (if any) to [0, 1] (OpenGL's clamp to
 /// [0,1]; NaN becomes 0).
 struct clamp_overflow {
+    static constexpr bool per_pixel = true;
     float maximum = 1;
     template <Colour C>
     constexpr C map(C c) const noexcept {
@@ -55,6 +65,7 @@ private:
 
 /// Keep HDR values as computed (for tone mapping or analysis downstream).
 struct keep_hdr {
+    static constexpr bool per_pixel = true;
     template <Colour C>
     constexpr C map(const C& c) const noexcept { return c; }
     template <class S>
@@ -102,6 +113,8 @@ struct divide_by_peak {
 
 static_assert(OverflowPolicy<clamp_overflow, rgb_f> && OverflowPolicy<keep_hdr, rgba_f> &&
               OverflowPolicy<divide_by_peak, spectrum<double, 8>>);
+static_assert(PerPixelOverflow<clamp_overflow, rgb_f> && PerPixelOverflow<keep_hdr, rgba_f> &&
+              !PerPixelOverflow<divide_by_peak, rgb_f>);
 
 namespace detail {
 template <class C>

@@ -53,12 +53,19 @@ struct raster_options {
     edge_rule rule = edge_rule::top_left;
 };
 
+/// A render target's pixel type: a Colour (pixels as shaded, after the overflow policy's
+/// map) or rgba8, 8-bit RGBA as OSMesa and glReadPixels(GL_RGBA, GL_UNSIGNED_BYTE) store it
+/// (renderer::draw's clearing draw with tiled_execution: each tile is shaded in the colour
+/// type and quantised by encode_rgba8 as it is written out).
+template <class P>
+concept TargetPixel = Colour<P> || std::same_as<P, rgba8>;
+
 /// Where a draw writes: colour image (row 0 = top) and an optional depth image of the same
 /// size (empty view: no depth test, no depth writes). Window row y is image row
 /// colour.height() - 1 - y. Targets are at most 2^20 pixels wide and high.
-template <Colour C>
+template <TargetPixel P>
 struct render_target {
-    image_view<C> colour;
+    image_view<P> colour;
     image_view<float> depth;
 };
 
@@ -219,8 +226,8 @@ inline void validate_options(const raster_options& o, int target_width, int targ
             "render target width and height must be <= 2^20");
 }
 
-template <Colour C>
-void validate_target(const render_target<C>& t, const char* where) {
+template <TargetPixel P>
+void validate_target(const render_target<P>& t, const char* where) {
     require(t.depth.empty() || (t.depth.width() == t.colour.width() && t.depth.height() == t.colour.height()),
             where, "target depth view must be empty or the size of the colour view");
 }
@@ -254,13 +261,19 @@ void fill_run(P* first, std::size_t count, const P& value) noexcept {
 
 /// Sets the pixels [column_begin, column_end) x [row_begin, row_end) of `target` (colour, and
 /// depth when it has a depth view) to `clear`'s values. The rectangle lies inside the target.
-template <Colour C>
-void clear_rectangle(const render_target<C>& target, const clear_values<C>& clear, int column_begin, int column_end,
+/// An rgba8 target gets encode_rgba8 of the clear colour.
+template <TargetPixel P, Colour C>
+void clear_rectangle(const render_target<P>& target, const clear_values<C>& clear, int column_begin, int column_end,
                      int row_begin, int row_end) noexcept {
     if (column_end <= column_begin) return;
     const std::size_t n = std::size_t(column_end - column_begin);
+    P colour;
+    if constexpr (std::is_same_v<P, C>)
+        colour = clear.colour;
+    else
+        colour = encode_rgba8(clear.colour);
     for (int y = row_begin; y < row_end; ++y) {
-        fill_run(target.colour.row(y) + column_begin, n, clear.colour);
+        fill_run(target.colour.row(y) + column_begin, n, colour);
         if (!target.depth.empty()) fill_run(target.depth.row(y) + column_begin, n, clear.depth);
     }
 }

@@ -129,12 +129,29 @@ public:
         draw_impl(target, m, mat, model_view, projection, &clear);
     }
 
+    /// A clearing draw into 8-bit RGBA pixels (GL_RGBA / GL_UNSIGNED_BYTE, as OSMesa's buffer
+    /// and glReadPixels hold them), with tiled_execution: every tile is cleared, drawn and
+    /// finished in colour type C in a worker's tile store, then quantised by encode_rgba8 as it
+    /// streams to the target (4 bytes a pixel written instead of sizeof(C)). The same pixels
+    /// as to_rgba8 of the clearing draw into a render_target<C>, and the same depths. Needs a
+    /// per-pixel overflow policy (a frame pass would come after quantising); throws what the
+    /// clearing draw into render_target<C> throws.
+    void draw(render_target<rgba8> target, const mesh& m, const material<C>& mat, const glm::mat4& model_view,
+              const glm::mat4& projection, const clear_values<C>& clear) const
+        requires Exec::tiled && PerPixelOverflow<Overflow, C> && requires(const C& c) { encode_rgba8(c); }
+    {
+        detail::validate_clear(clear, "renderer::draw");
+        draw_impl(target, m, mat, model_view, projection, &clear);
+    }
+
     /// The overflow policy's frame pass (e.g. divide_by_peak), after the frame's draws.
     void resolve(render_target<C> target) const { overflow_.resolve(target.colour); }
 
 private:
-    /// draw(); a clearing draw when `clear` is not null (its values already checked).
-    void draw_impl(render_target<C> target, const mesh& m, const material<C>& mat, const glm::mat4& model_view,
+    /// draw(); a clearing draw when `clear` is not null (its values already checked). P = rgba8
+    /// only with tiled_execution and `clear`.
+    template <TargetPixel P>
+    void draw_impl(render_target<P> target, const mesh& m, const material<C>& mat, const glm::mat4& model_view,
                    const glm::mat4& projection, const clear_values<C>* clear) const {
         m.validate();
         detail::require(!uses_vertex_normals_v<Interp> || m.normals.size() == m.positions.size(), "renderer::draw",
@@ -220,20 +237,20 @@ private:
                     execution_.thread_count(), execution_.tile_size(), program, prepare, ctx,
                     std::span<const clip_vertex<varying_type>>(vertices.get(), n), std::span<const std::uint32_t>(m.indices),
                     provoking_slot_v<Interp>, target, overflow_, clear);
-                return;
+            } else {
+                if (clear) clear_target(target, *clear);
+                for (std::size_t t = 0; t + 2 < m.indices.size(); t += 3) {
+                    const std::uint32_t i0 = m.indices[t], i1 = m.indices[t + 1], i2 = m.indices[t + 2];
+                    if constexpr (uses_face_normal_v<Interp>)
+                        program.face_normal = safe_normalize(
+                            glm::cross(eye_positions[i1] - eye_positions[i0], eye_positions[i2] - eye_positions[i0]),
+                            exact_math{});
+                    detail::raster_one<Depth, ScreenInterpolation, HasDepth>(program, ctx, vertices[i0], vertices[i1],
+                                                                             vertices[i2], provoking_slot_v<Interp>,
+                                                                             target, overflow_);
+                }
+                detail::finish_program(program, overflow_);
             }
-            if (clear) clear_target(target, *clear);
-            for (std::size_t t = 0; t + 2 < m.indices.size(); t += 3) {
-                const std::uint32_t i0 = m.indices[t], i1 = m.indices[t + 1], i2 = m.indices[t + 2];
-                if constexpr (uses_face_normal_v<Interp>)
-                    program.face_normal = safe_normalize(
-                        glm::cross(eye_positions[i1] - eye_positions[i0], eye_positions[i2] - eye_positions[i0]),
-                        exact_math{});
-                detail::raster_one<Depth, ScreenInterpolation, HasDepth>(program, ctx, vertices[i0], vertices[i1],
-                                                                         vertices[i2], provoking_slot_v<Interp>,
-                                                                         target, overflow_);
-            }
-            detail::finish_program(program, overflow_);
         };
         if (target.depth.empty())
             run.template operator()<false>();
@@ -242,7 +259,8 @@ private:
     }
 
     /// Every pixel of `target` set to `clear` (checked), rows split over the threads.
-    void clear_target(const render_target<C>& target, const clear_values<C>& clear) const {
+    template <TargetPixel P>
+    void clear_target(const render_target<P>& target, const clear_values<C>& clear) const {
         detail::parallel_for(Exec::tiled ? execution_.thread_count() : 1u, std::size_t(target.colour.height()),
                              [&](std::size_t y) {
                                  detail::clear_rectangle(target, clear, 0, target.colour.width(), int(y), int(y) + 1);
