@@ -78,11 +78,12 @@ def main():
         print(f"| {mesh}/{lights}/{mode} | {t} | {variant} | {med(real):.1f} | {med(cpu):.1f} | {med(p):.1f} | "
               f"{med(q):.2f} | {min(q):.2f} - {max(q):.2f} | {'yes' if med(q) >= 3 else 'no'} |")
     for t in (1, 2):
-        c = [illum[(t, r)].get(f"illum/1920x1080/clear_only/t{t}") for r in rounds]
         pc = [peer[(t, r)].get("peer/1920x1080/clear_only") for r in rounds]
-        if all(c) and all(pc):
-            print(f"| clear only | {t} | rgb_f + depth | {med(x[0] for x in c):.1f} | - | "
-                  f"{med(x[0] for x in pc):.1f} | - | - | - |")
+        for bench, pixels in (("clear_only", "rgb_f + depth"), ("clear_only_rgba8", "rgba8 + depth")):
+            c = [illum[(t, r)].get(f"illum/1920x1080/{bench}/t{t}") for r in rounds]
+            if all(c) and all(pc):
+                print(f"| clear only | {t} | {pixels} | {med(x[0] for x in c):.2f} | - | "
+                      f"{med(x[0] for x in pc):.2f} | - | - | - |")
     print()
     pairs = []
     for row in rows:

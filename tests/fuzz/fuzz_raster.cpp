@@ -242,6 +242,12 @@ void compare_bits(const guarded_target<C>& reference, const guarded_target<C>& o
 template <Colour C, class Interp>
 inline constexpr bool simd_batches = std::is_same_v<Interp, phong_shading> && std::is_same_v<typename C::value_type, float>;
 
+/// The harness draws rgb_f scenes under the per-pixel policies with depth LESS into rgba8
+/// targets too (a bounded number of renderer instantiations).
+template <Colour C, class Overflow, class Depth>
+inline constexpr bool rgba8_checked =
+    std::is_same_v<C, rgb_f> && PerPixelOverflow<Overflow, C> && std::is_same_v<Depth, depth_less>;
+
 /// Draws sequentially (the reference), checks the target, then redraws tiled (and with SIMD
 /// fragments where they batch) and demands the same bits. This harness is built without
 /// -march flags, so without FMA contraction, where simd_fragments is bit-identical.
@@ -279,6 +285,39 @@ void render(const fuzz::fuzz_scene<C>& scene, const draw_input& d, range_rule ru
                                                                             tiled_execution{2, d.tile}, cleared, &clear_to))
         fuzz::violation("tiled clearing draw rejected what sequential accepted", where, 0, 0, 0);
     compare_bits(sequential, cleared, "tiled clearing draw differs from sequential", where);
+    if constexpr (rgba8_checked<C, Overflow, Depth>) {
+        // the clearing draw into 8-bit RGBA pixels: encode_rgba8 of the sequential image, the
+        // same depths, guards untouched
+        const rgba8 guard_pixel{7, 7, 7, 7}, stale{1, 2, 3, 4};
+        std::vector<rgba8> pixels(sequential.colour.size(), guard_pixel);
+        guarded_target<C> depth_of_pixels(d); // its depth buffer; its colours are not drawn
+        for (int y = 0; y < d.height; ++y)
+            for (int x = 0; x < d.width; ++x) {
+                pixels[cleared.index(x, y)] = stale;
+                if (d.depth) depth_of_pixels.depth[cleared.index(x, y)] = 0.125f;
+            }
+        const render_target<C> geometry = depth_of_pixels.target();
+        const render_target<rgba8> target{
+            image_view<rgba8>(geometry.colour.empty() ? nullptr : pixels.data() + cleared.index(0, 0), d.width,
+                              d.height, cleared.stride),
+            geometry.depth};
+        renderer<C, Interp, blinn_phong, lights_type, Overflow, infinite_viewer, exact_math, perspective_correct,
+                 Depth, tiled_execution>
+            r(lights, blinn_phong{}, infinite_viewer{}, exact_math{}, Overflow{}, Interp{}, tiled_execution{2, d.tile});
+        r.options() = d.options;
+        try {
+            r.draw(target, d.geometry, scene.surface, d.model_view, d.projection, clear_to);
+        } catch (const invalid_parameter&) {
+            fuzz::violation("rgba8 clearing draw rejected what sequential accepted", where, 0, 0, 0);
+        }
+        for (std::size_t i = 0; i < pixels.size(); ++i) {
+            const rgba8 want = sequential.inside(i) ? encode_rgba8(sequential.colour[i]) : guard_pixel;
+            if (!(pixels[i] == want)) fuzz::violation("rgba8 clearing draw differs from encode_rgba8", where, i, pixels[i].r, want.r);
+            if (std::memcmp(&sequential.depth[i], &depth_of_pixels.depth[i], sizeof(float)) != 0)
+                fuzz::violation("rgba8 clearing draw's depth differs", where, i, double(depth_of_pixels.depth[i]),
+                                double(sequential.depth[i]));
+        }
+    }
     if constexpr (simd_batches<C, Interp>) {
         guarded_target<C> batched(d);
         if (!draw_once<lights_type, Interp, Overflow, Depth, simd_fragments<>>(lights, d, scene.surface,
