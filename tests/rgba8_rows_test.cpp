@@ -52,11 +52,12 @@ void check_encoding() {
         for (std::size_t ch = 0; ch < Colour::channels; ++ch) c[ch] = values[pick(rng)];
     const rgba8 guard{1, 2, 3, 4};
     for (const std::vector<Colour>* src : {&source, &shuffled})
-        for (std::size_t offset = 0; offset < 4; ++offset)       // destination alignment, in pixels
+        for (std::size_t offset = 0; offset < 8; ++offset)       // destination alignment, in pixels
             for (std::size_t start : {std::size_t(0), std::size_t(1), std::size_t(3)}) // source offset
                 for (std::size_t n = 0; n <= 40; ++n) {
                     std::vector<rgba8> out(n + offset + 8, guard);
-                    // out.data() is 16-byte aligned (operator new): offsets 0-3 are every pixel alignment
+                    // out.data() is 16-byte aligned (operator new): offsets 0-7 reach every pixel
+                    // position relative to 16- and 32-byte boundaries
                     detail::stream_encode_rgba8(out.data() + offset, src->data() + start, n);
                     detail::stream_fence();
                     INFO("offset " << offset << " start " << start << " n " << n);
