@@ -84,6 +84,22 @@ TEST_CASE("image owns contiguous pixels initialised to a value", "[image]") {
     CHECK_THROWS_WITH(image<std::uint8_t>(1 << 16, (1 << 15) + 1), Catch::Contains("at most 2^31 pixels"));
 }
 
+TEST_CASE("image pixels start on a 64-byte boundary (cache line), copies too", "[image]") {
+    for (int w : {1, 3, 17, 1920})
+        for (int h : {1, 2, 7}) {
+            image<rgb_f> a(w, h);
+            image<rgba8> b(w, h);
+            image<float> c(w, h);
+            image<std::uint8_t> d(w, h);
+            CHECK(reinterpret_cast<std::uintptr_t>(a.data()) % 64 == 0);
+            CHECK(reinterpret_cast<std::uintptr_t>(b.data()) % 64 == 0);
+            CHECK(reinterpret_cast<std::uintptr_t>(c.data()) % 64 == 0);
+            CHECK(reinterpret_cast<std::uintptr_t>(d.data()) % 64 == 0);
+            const image<rgb_f> copy = a;
+            CHECK(reinterpret_cast<std::uintptr_t>(copy.data()) % 64 == 0);
+        }
+}
+
 TEST_CASE("to_rgba8: round to nearest, saturate; gray replicated, RGB opaque, spectra take 3 bands", "[image][rgba8]") {
     image<gray_f> g(2, 1);
     g(0, 0) = gray_f{{0.5f}};

@@ -5,6 +5,7 @@
 #include <cassert>
 #include <cstddef>
 #include <cstdint>
+#include <new>
 #include <vector>
 
 #include "color.hpp"
@@ -58,7 +59,30 @@ private:
     std::ptrdiff_t stride_ = 0;
 };
 
-/// An owning, contiguous image of pixels P, initialised to `init`.
+namespace detail {
+/// Storage aligned to a cache line (64 bytes). An image's rows then start on cache lines
+/// whenever a row is a whole number of lines (1920 rgb_f or rgba8 pixels are): a tiled
+/// clearing draw's streaming stores write whole lines, where a row start in mid-line leaves
+/// partial lines at every tile edge (a Gouraud 20k frame 1.14-1.24x slower in an A/B,
+/// docs/speed.md).
+template <class T>
+struct cache_line_allocator {
+    using value_type = T;
+    static constexpr std::size_t alignment = 64;
+    cache_line_allocator() = default;
+    template <class U>
+    constexpr cache_line_allocator(const cache_line_allocator<U>&) noexcept {}
+    T* allocate(std::size_t n) {
+        if (n > std::size_t(-1) / sizeof(T)) throw std::bad_array_new_length();
+        return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t(alignment)));
+    }
+    void deallocate(T* p, std::size_t) noexcept { ::operator delete(p, std::align_val_t(alignment)); }
+    friend constexpr bool operator==(const cache_line_allocator&, const cache_line_allocator&) noexcept { return true; }
+};
+} // namespace detail
+
+/// An owning, contiguous image of pixels P, initialised to `init`; its pixels start on a
+/// 64-byte boundary (a cache line).
 template <class P>
 class image {
 public:
@@ -84,7 +108,7 @@ public:
 
 private:
     int width_ = 0, height_ = 0;
-    std::vector<P> pixels_;
+    std::vector<P, detail::cache_line_allocator<P>> pixels_;
 };
 
 /// 8-bit RGBA pixel, as glReadPixels(GL_RGBA, GL_UNSIGNED_BYTE) returns.
