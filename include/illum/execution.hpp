@@ -351,7 +351,8 @@ void finish_program(const Program& program, const Overflow& overflow) noexcept {
 /// a clearing draw: the same pixels as clear_rectangle over the whole target and then the draw.
 /// Pixels outside the scissor are cleared first (clear_outside_scissor); every tile, with or
 /// without triangles, is cleared by the worker that takes it: in that worker's tile_store when
-/// the store fits (drawn there, its queued fragments finished, then streamed to the target),
+/// the store fits (drawn there, its queued fragments finished, then streamed to the target; a
+/// tile without triangles is streamed to the target from one row of clear values instead),
 /// else in the target itself, just before its triangles. An rgba8 target (P = rgba8) needs
 /// `clear` (not null): its tiles are always drawn in a tile_store and quantised as they are
 /// written back (tile_store::write_back).
@@ -442,10 +443,24 @@ void draw_tiled(unsigned threads, int tile, const Program& program, const Prepar
             drawn = store->target();
         else
             drawn = store ? store->target() : target;
+        // a tile without triangles in a clearing draw with stores: its rows are streamed from
+        // one row of (encoded) clear values, never cleared in the store nor read back
+        std::unique_ptr<P[]> clear_row;
+        std::unique_ptr<float[]> clear_depth_row;
+        if (store) {
+            clear_row.reset(new P[std::size_t(grid.size)]);
+            clear_rectangle(render_target<P>{image_view<P>(clear_row.get(), grid.size, 1, grid.size), {}}, *clear, 0,
+                            grid.size, 0, 1);
+            if (!target.depth.empty()) {
+                clear_depth_row.reset(new float[std::size_t(grid.size)]);
+                fill_run(clear_depth_row.get(), std::size_t(grid.size), clear->depth);
+            }
+        }
         for (;;) {
             const std::size_t k = next.fetch_add(1, std::memory_order_relaxed);
             if (k >= tiles) break;
-            if (!clear && start[k] == start[k + 1]) continue;
+            const bool empty = start[k] == start[k + 1];
+            if (!clear && empty) continue;
             const int tx = int(k % std::size_t(grid.columns)), ty = int(k / std::size_t(grid.columns));
             raster_context scissored = ctx;
             scissored.column_begin = grid.x0 + tx * grid.size;
@@ -455,6 +470,14 @@ void draw_tiled(unsigned threads, int tile, const Program& program, const Prepar
             if (store) scissored.rewritable_overrun = tile_store<C>::overrun;
             const int x0 = scissored.column_begin, x1 = scissored.column_end;
             const int y0 = scissored.row_begin, y1 = scissored.row_end;
+            if (store && empty) {
+                const std::size_t n = std::size_t(x1 - x0);
+                for (int y = y0; y < y1; ++y) {
+                    stream_copy(target.colour.row(y) + x0, clear_row.get(), n * sizeof(P));
+                    if (clear_depth_row) stream_copy(target.depth.row(y) + x0, clear_depth_row.get(), n * sizeof(float));
+                }
+                continue;
+            }
             if (store)
                 store->clear(*clear, x0, x1, y0, y1);
             else if constexpr (!encoded) {
