@@ -170,19 +170,23 @@ TEST_CASE("the RGB lane store writes exactly the passing lanes, interleaved", "[
     // lanes that fail keep their values, whole or not.
     const batch_f r([](auto i) { return float(i) + 0.25f; }), g([](auto i) { return float(i) * 2.0f; }),
         b([](auto i) { return -float(i); });
+    // the channels stored directly, and interleaved first (flat shading's one colour a triangle)
+    const auto interleaved = detail::interleave_rgb(r, g, b);
+    for (const bool pre : {false, true})
     for (const bool whole : {false, true})
         for (const unsigned keep : {0xffffu, 0x0001u, 0x8000u, 0x0080u, 0x00ffu, 0xa5c3u, 0x7ffeu, 0x0000u}) {
             C pixels[18];
             for (std::size_t i = 0; i < 18; ++i) pixels[i] = C::gray_level(99.0f + float(i));
             batch_f::mask_type pass(false);
             for (std::size_t i = 0; i < batch_f::size(); ++i) pass[i] = (keep >> i) & 1u;
-            const bool stored = detail::store_rgb_lanes(&pixels[1], r, g, b, pass, whole);
+            const bool stored = pre ? detail::store_rgb_lanes(&pixels[1], interleaved, pass, whole)
+                                    : detail::store_rgb_lanes(&pixels[1], r, g, b, pass, whole);
 #if defined(__AVX512F__) && defined(__BMI2__)
             CHECK(stored == (batch_f::size() == 16));
 #elif defined(__AVX2__)
             CHECK(stored == (batch_f::size() == 8));
 #endif
-            INFO("keep " << keep << " whole " << whole);
+            INFO("keep " << keep << " whole " << whole << " interleaved first " << pre);
             CHECK(pixels[0] == C::gray_level(99.0f)); // neighbours untouched
             CHECK(pixels[17] == C::gray_level(116.0f));
             for (std::size_t i = 0; i < 16; ++i) {

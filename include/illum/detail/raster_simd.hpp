@@ -421,21 +421,22 @@ inline constexpr colour_fragment colour_fragment_of<flat_shading<flat_normal::la
 template <>
 inline constexpr colour_fragment colour_fragment_of<flat_shading<flat_normal::first_vertex>> = colour_fragment::triangle;
 
-/// Stores the lanes of `pass` of an RGB float colour (channels r, g, b in lanes) to pixel + i,
-/// when the target has AVX-512 and BMI2 and B is 16 native lanes: the channels interleaved into
-/// three 16-float vectors (r0 g0 b0 r1 ...) by two-source permutes, stored under the pass mask
-/// widened to three bits a lane; when it has AVX2 and B is 8 native lanes: interleaved by
-/// permutes and blends and stored whole when every lane passes, or when `whole` (all 8 pixels
-/// may be read and written back) after a blend with the pixels' own values where lanes fail,
-/// else lane by lane; returns false (nothing stored) elsewhere.
-template <class B, class Pixel>
-bool store_rgb_lanes(Pixel* pixel, const B& r, const B& g, const B& b, const typename B::mask_type& pass,
-                     bool whole = false) noexcept {
+/// An RGB float colour in lanes, as store_rgb_lanes stores it: with AVX-512 + BMI2 and 16
+/// native lanes, or AVX2 and 8, the channels interleaved into three native vectors (pixel i's
+/// r, g, b at floats 3i, 3i + 1, 3i + 2: the pixels' own layout); elsewhere the channels as
+/// given (`interleaved` false: store_rgb_lanes stores nothing). Made once per triangle for flat
+/// shading's one colour, per batch for Gouraud's. The vectors are held as B (the intrinsic
+/// types' attributes would be dropped as template arguments).
+template <class B, bool Interleaved>
+struct rgb_lanes {
+    static constexpr bool interleaved = Interleaved;
+    B v[3];
+};
+
+template <class B>
+auto interleave_rgb(const B& r, const B& g, const B& b) noexcept {
 #if defined(__AVX512F__) && defined(__BMI2__)
-    if constexpr (B::size() == 16 && sizeof(Pixel) == 3 * sizeof(float) && requires(const B& v, const typename B::mask_type& m) {
-                      static_cast<__m512>(v);
-                      static_cast<__mmask16>(std::experimental::__data(m));
-                  }) {
+    if constexpr (B::size() == 16 && requires(const B& v) { static_cast<__m512>(v); }) {
         // output float p = 16 o + j is channel p % 3 of lane p / 3; first: r of the lane, or g
         // (16 + lane) for channel 1; second: keep element j, or b (16 + lane) for channel 2
         alignas(64) static constexpr auto tables = [] {
@@ -448,61 +449,96 @@ bool store_rgb_lanes(Pixel* pixel, const B& r, const B& g, const B& b, const typ
                 }
             return t;
         }();
-        const auto first = [](int o) { return _mm512_load_si512(tables[std::size_t(2 * o)].data()); };
-        const auto second = [](int o) { return _mm512_load_si512(tables[std::size_t(2 * o + 1)].data()); };
         const __m512 vr = static_cast<__m512>(r), vg = static_cast<__m512>(g), vb = static_cast<__m512>(b);
-        const unsigned keep = static_cast<__mmask16>(std::experimental::__data(pass));
-        const std::uint64_t wide = _pdep_u64(keep, 0x249249249249ull) * 7u; // bit i -> bits 3i .. 3i + 2
-        float* out = reinterpret_cast<float*>(pixel);
-        (void)whole; // masked stores are fast where AVX-512 is
+        rgb_lanes<B, true> out;
         for (int o = 0; o < 3; ++o) {
-            const __m512 rg = _mm512_permutex2var_ps(vr, first(o), vg);
-            const __m512 rgb = _mm512_permutex2var_ps(rg, second(o), vb);
-            _mm512_mask_storeu_ps(out + 16 * o, static_cast<__mmask16>(wide >> (16 * o)), rgb);
+            const __m512 rg = _mm512_permutex2var_ps(vr, _mm512_load_si512(tables[std::size_t(2 * o)].data()), vg);
+            out.v[o] = B(_mm512_permutex2var_ps(rg, _mm512_load_si512(tables[std::size_t(2 * o + 1)].data()), vb));
         }
-        return true;
-    }
+        return out;
+    } else
 #endif
 #if defined(__AVX2__)
-    if constexpr (B::size() == 8 && sizeof(Pixel) == 3 * sizeof(float) && requires(const B& v) { static_cast<__m256>(v); }) {
-        float* out = reinterpret_cast<float*>(pixel);
-        const bool all = std::experimental::all_of(pass);
-        if (all || whole) {
-            // output float p = 8 o + j is channel p % 3 of lane p / 3: the three channels
-            // permuted to lane p / 3, then blended by channel (immediate masks: bit j set where
-            // p % 3 is 1, for g, or 2, for b); three whole stores, after a blend with the
-            // pixels' own values by the pass mask permuted the same way when some lanes fail
-            // (AVX2's masked store is slow on Zen 3: these were 0.95-0.97x as fast; docs/speed.md)
-            const __m256 vr = static_cast<__m256>(r), vg = static_cast<__m256>(g), vb = static_cast<__m256>(b);
-            __m256 keep = _mm256_setzero_ps(); // blendv's selector: sign bit set in the lanes of pass
-            if (!all) {
-                B passing(0.0f);
-                where(pass, passing) = B(-1.0f);
-                keep = static_cast<__m256>(passing);
-            }
-            const auto put = [&]<int G, int Bl>(float* at, __m256i lane) {
-                const __m256 rg = _mm256_blend_ps(_mm256_permutevar8x32_ps(vr, lane), _mm256_permutevar8x32_ps(vg, lane), G);
-                const __m256 rgb = _mm256_blend_ps(rg, _mm256_permutevar8x32_ps(vb, lane), Bl);
-                _mm256_storeu_ps(at, all ? rgb : _mm256_blendv_ps(_mm256_loadu_ps(at), rgb, _mm256_permutevar8x32_ps(keep, lane)));
-            };
-            put.template operator()<0x92, 0x24>(out, _mm256_setr_epi32(0, 0, 0, 1, 1, 1, 2, 2));
-            put.template operator()<0x24, 0x49>(out + 8, _mm256_setr_epi32(2, 3, 3, 3, 4, 4, 4, 5));
-            put.template operator()<0x49, 0x92>(out + 16, _mm256_setr_epi32(5, 5, 6, 6, 6, 7, 7, 7));
+    if constexpr (B::size() == 8 && requires(const B& v) { static_cast<__m256>(v); }) {
+        // output float p = 8 o + j is channel p % 3 of lane p / 3: the three channels permuted
+        // to lane p / 3, then blended by channel (immediate masks: bit j set where p % 3 is 1,
+        // for g, or 2, for b)
+        const __m256 vr = static_cast<__m256>(r), vg = static_cast<__m256>(g), vb = static_cast<__m256>(b);
+        const auto put = [&]<int G, int Bl>(__m256i lane) {
+            const __m256 rg = _mm256_blend_ps(_mm256_permutevar8x32_ps(vr, lane), _mm256_permutevar8x32_ps(vg, lane), G);
+            return B(_mm256_blend_ps(rg, _mm256_permutevar8x32_ps(vb, lane), Bl));
+        };
+        return rgb_lanes<B, true>{{put.template operator()<0x92, 0x24>(_mm256_setr_epi32(0, 0, 0, 1, 1, 1, 2, 2)),
+                                        put.template operator()<0x24, 0x49>(_mm256_setr_epi32(2, 3, 3, 3, 4, 4, 4, 5)),
+                                        put.template operator()<0x49, 0x92>(_mm256_setr_epi32(5, 5, 6, 6, 6, 7, 7, 7))}};
+    } else
+#endif
+    {
+        return rgb_lanes<B, false>{{r, g, b}};
+    }
+}
+
+/// Stores the lanes of `pass` of an RGB float colour (interleave_rgb of its channels) to
+/// pixel + i, whose pixels are 3 floats (rgb_f); returns whether it stored them. With AVX-512
+/// and BMI2 (16 lanes): stored under the pass mask widened to three bits a lane. With AVX2 (8
+/// lanes): stored whole when every lane passes, or when `whole` (all 8 pixels may be read and
+/// written back) after a blend with the pixels' own values where lanes fail, else lane by lane.
+/// Elsewhere (not interleaved): nothing stored, false.
+template <class Pixel, class B, bool Interleaved>
+bool store_rgb_lanes(Pixel* pixel, const rgb_lanes<B, Interleaved>& rgb, const typename B::mask_type& pass,
+                     bool whole = false) noexcept {
+    if constexpr (Interleaved && sizeof(Pixel) == 3 * sizeof(float)) {
+        [[maybe_unused]] float* out = reinterpret_cast<float*>(pixel);
+#if defined(__AVX512F__) && defined(__BMI2__)
+        if constexpr (B::size() == 16) {
+            const unsigned keep = static_cast<__mmask16>(std::experimental::__data(pass));
+            const std::uint64_t wide = _pdep_u64(keep, 0x249249249249ull) * 7u; // bit i -> bits 3i .. 3i + 2
+            (void)whole; // masked stores are fast where AVX-512 is
+            for (int o = 0; o < 3; ++o)
+                _mm512_mask_storeu_ps(out + 16 * o, static_cast<__mmask16>(wide >> (16 * o)), static_cast<__m512>(rgb.v[o]));
             return true;
         }
-        // some lanes fail and the pixels past the span are not ours: 12 bytes a passing lane
-        alignas(32) float value[3][8];
-        r.copy_to(value[0], std::experimental::vector_aligned);
-        g.copy_to(value[1], std::experimental::vector_aligned);
-        b.copy_to(value[2], std::experimental::vector_aligned);
-        for (int i = 0; i < 8; ++i)
-            if (pass[i])
-                for (int ch = 0; ch < 3; ++ch) out[3 * i + ch] = value[ch][i];
-        return true;
-    }
 #endif
-    (void)pixel, (void)r, (void)g, (void)b, (void)pass, (void)whole;
+#if defined(__AVX2__)
+        if constexpr (B::size() == 8) {
+            const bool all = std::experimental::all_of(pass);
+            if (all) {
+                for (int o = 0; o < 3; ++o) _mm256_storeu_ps(out + 8 * o, static_cast<__m256>(rgb.v[o]));
+                return true;
+            }
+            if (whole) {
+                // a blend with the pixels' own values by the pass mask permuted like the
+                // channels, three whole stores (AVX2's masked store is slow on Zen 3: these
+                // were 0.95-0.97x as fast; docs/speed.md)
+                B passing(0.0f);
+                where(pass, passing) = B(-1.0f);
+                const __m256 keep = static_cast<__m256>(passing); // blendv's selector: sign bits
+                const __m256i lane[3] = {_mm256_setr_epi32(0, 0, 0, 1, 1, 1, 2, 2), _mm256_setr_epi32(2, 3, 3, 3, 4, 4, 4, 5),
+                                         _mm256_setr_epi32(5, 5, 6, 6, 6, 7, 7, 7)};
+                for (int o = 0; o < 3; ++o)
+                    _mm256_storeu_ps(out + 8 * o, _mm256_blendv_ps(_mm256_loadu_ps(out + 8 * o), static_cast<__m256>(rgb.v[o]),
+                                                                   _mm256_permutevar8x32_ps(keep, lane[o])));
+                return true;
+            }
+            // some lanes fail and the pixels past the span are not ours: 12 bytes a passing lane
+            alignas(32) float value[24];
+            for (int o = 0; o < 3; ++o) rgb.v[o].copy_to(value + 8 * o, std::experimental::vector_aligned);
+            for (int i = 0; i < 8; ++i)
+                if (pass[i])
+                    for (int ch = 0; ch < 3; ++ch) out[3 * i + ch] = value[3 * i + ch];
+            return true;
+        }
+#endif
+    }
+    (void)pixel, (void)rgb, (void)pass, (void)whole;
     return false;
+}
+
+/// store_rgb_lanes of the channels r, g, b in lanes.
+template <class B, class Pixel>
+bool store_rgb_lanes(Pixel* pixel, const B& r, const B& g, const B& b, const typename B::mask_type& pass,
+                     bool whole = false) noexcept {
+    return store_rgb_lanes(pixel, interleave_rgb(r, g, b), pass, whole);
 }
 
 /// The fill of batched_colour_program: programs whose varying is a float colour (Gouraud's
@@ -541,10 +577,14 @@ struct colour_batch_fill {
                                               std::is_same_v<Pixel, V> && requires(const Overflow& o, const B& c) {
                                                   { o.map_lit(c) } -> std::same_as<B>;
                                               };
-                // flat: the triangle's one colour, mapped once for all its pixels
-                B flat[3];
-                if constexpr (lane_colours && kind == colour_fragment::triangle)
-                    for (std::size_t ch = 0; ch < 3; ++ch) flat[ch] = overflow.map_lit(B(state.c[ch]));
+                // flat: the triangle's one colour, mapped and interleaved once for all its pixels
+                const auto flat = [&] {
+                    if constexpr (lane_colours && kind == colour_fragment::triangle)
+                        return interleave_rgb(overflow.map_lit(B(state.c[0])), overflow.map_lit(B(state.c[1])),
+                                              overflow.map_lit(B(state.c[2])));
+                    else
+                        return 0;
+                }();
                 walk_lanes<B, Depth, Interp, HasDepth>(
                     ctx, walk, tri, target,
                     [&](Pixel* pixel, const typename B::mask_type& pass, const std::array<B, 3>& w, bool whole) {
@@ -554,7 +594,7 @@ struct colour_batch_fill {
                                 for (std::size_t ch = 0; ch < 3; ++ch)
                                     c[ch] = overflow.map_lit(corner[0][ch] * w[0] + corner[1][ch] * w[1] + corner[2][ch] * w[2]);
                                 if (store_rgb_lanes(pixel, c[0], c[1], c[2], pass, whole)) return;
-                            } else if (store_rgb_lanes(pixel, flat[0], flat[1], flat[2], pass, whole)) {
+                            } else if (store_rgb_lanes(pixel, flat, pass, whole)) {
                                 return;
                             }
                         }
