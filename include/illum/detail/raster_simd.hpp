@@ -424,12 +424,11 @@ inline constexpr colour_fragment colour_fragment_of<flat_shading<flat_normal::fi
 /// An RGB float colour in lanes, as store_rgb_lanes stores it: with AVX-512 + BMI2 and 16
 /// native lanes, or AVX2 and 8, the channels interleaved into three native vectors (pixel i's
 /// r, g, b at floats 3i, 3i + 1, 3i + 2: the pixels' own layout); elsewhere the channels as
-/// given (`interleaved` false: store_rgb_lanes stores nothing). Made once per triangle for flat
+/// given (Interleaved false: store_rgb_lanes stores nothing). Made once per triangle for flat
 /// shading's one colour, per batch for Gouraud's. The vectors are held as B (the intrinsic
 /// types' attributes would be dropped as template arguments).
 template <class B, bool Interleaved>
 struct rgb_lanes {
-    static constexpr bool interleaved = Interleaved;
     B v[3];
 };
 
