@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
+#include <random>
 #include <tuple>
 #include <type_traits>
 
@@ -230,6 +232,35 @@ TEST_CASE("renderer: normals go through the inverse transpose of model_view and 
         CHECK(double(c[0]) == Approx(1 / std::sqrt(1.25)).epsilon(1e-6));
     });
     CHECK(covered > 20);
+}
+
+TEST_CASE("renderer: the vertex transform computes GLM's products bit for bit", "[renderer][transform]") {
+    // vertex_transform spells out glm's mat4 * vec4 and mat3 * vec3 (so SIMD lanes can run the
+    // same operations): its float instance must equal glm's operators exactly
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(-3, 3);
+    for (int trial = 0; trial < 200; ++trial) {
+        glm::mat4 mv, proj;
+        for (int c = 0; c < 4; ++c)
+            for (int r = 0; r < 4; ++r) {
+                mv[c][r] = u(rng);
+                proj[c][r] = u(rng);
+            }
+        const glm::mat3 nm = glm::transpose(glm::inverse(glm::mat3(mv)));
+        const detail::vertex_transform xf{mv, proj, nm};
+        const glm::vec3 p{u(rng), u(rng), u(rng)}, n{u(rng), u(rng), u(rng)};
+        const auto t = xf.transform<float>(p, &n);
+        const glm::vec4 eye = mv * glm::vec4(p, 1.0f);
+        const glm::vec4 clip = proj * eye;
+        const glm::vec3 normal = safe_normalize(nm * n, exact_math{});
+        const glm::vec3 eye3(eye);
+        const glm::vec4 clip4(t.clip[0], t.clip[1], t.clip[2], t.clip[3]);
+        CHECK(std::memcmp(&t.eye, &eye3, sizeof eye3) == 0);
+        CHECK(std::memcmp(&clip4, &clip, sizeof clip) == 0);
+        CHECK(std::memcmp(&t.normal, &normal, sizeof normal) == 0);
+        const auto bare = xf.transform<float>(p, nullptr);
+        CHECK((bare.normal == glm::vec3(0) && bare.eye == t.eye));
+    }
 }
 
 TEST_CASE("renderer: depth test keeps the nearer of two overlapping quads", "[renderer][depth]") {

@@ -115,36 +115,52 @@ TEST_CASE("simd_fragments lights the vertices of Gouraud and provoking-vertex fl
     STATIC_REQUIRE(std::is_same_v<interpolator_varying_t<flat_shading<>, S>, C>);
 }
 
-TEST_CASE("batched vertex lighting stores shader(P, N) of each vertex, bit for bit, for every batch fill",
+TEST_CASE("batched transform and lighting store each vertex's transform and shader(eye, N), bit for bit",
           "[simd_vertex]") {
     const auto shader = make_shader(test_material(), every_light_kind());
     using lighting = simd_fragments<stdx::fixed_size_simd<float, 8>>::vertex_lighting;
-    STATIC_REQUIRE(lighting::lanes == 8);
-    std::mt19937 rng(3);
+    std::mt19937 rng(5);
     std::uniform_real_distribution<float> u(-1, 1);
+    const glm::mat4 mv = glm::rotate(glm::translate(glm::mat4(1), glm::vec3(0.3f, -0.2f, -3.0f)), 0.7f,
+                                     glm::vec3(0.2f, 1.0f, 0.4f)) *
+                         glm::scale(glm::mat4(1), glm::vec3(1.0f, 2.0f, 0.5f));
+    const detail::vertex_transform xf{mv, glm::perspective(0.9f, 1.3f, 0.5f, 20.0f),
+                                      glm::transpose(glm::inverse(glm::mat3(mv)))};
     glm::vec3 p[8], n[8];
     for (int i = 0; i < 8; ++i) {
-        p[i] = {u(rng), u(rng), u(rng) - 2.0f};
-        n[i] = glm::normalize(glm::vec3(u(rng), u(rng), u(rng) + 1.2f));
+        p[i] = {u(rng), u(rng), u(rng)};
+        n[i] = {u(rng), u(rng), u(rng) + 1.2f};
     }
-    n[3] = glm::vec3(0); // zero normal: ambient and emission only
-    for (std::size_t count = 1; count <= 8; ++count) {
-        INFO("count " << count);
-        std::vector<std::size_t> order;
-        C out[8]{};
-        lighting::light(shader, p, n, count, [&](std::size_t i, const C& c) {
-            order.push_back(i);
-            out[i] = c;
-        });
-        REQUIRE(order.size() == count);
-        for (std::size_t i = 0; i < count; ++i) {
-            CHECK(order[i] == i);
-            const C expected = shader(p[i], n[i]);
-            CHECK(std::memcmp(&out[i], &expected, sizeof(C)) == 0);
+    n[2] = glm::vec3(0);           // zero normal: ambient and emission only
+    n[5] = glm::vec3(1e-30f, 0, 0); // tiny: safe_normalize's scaled path for the whole batch
+    for (const bool with_normals : {true, false})
+        for (std::size_t count = 1; count <= 8; ++count) {
+            INFO("count " << count << (with_normals ? " with normals" : " without normals"));
+            std::vector<std::size_t> order;
+            glm::vec3 eye[8]{};
+            glm::vec4 clip[8]{};
+            C out[8]{};
+            lighting::transform_and_light(shader, xf, p, with_normals ? n : nullptr, count,
+                                          [&](std::size_t i, const glm::vec3& e, const glm::vec4& c, const C& colour) {
+                                              order.push_back(i);
+                                              eye[i] = e;
+                                              clip[i] = c;
+                                              out[i] = colour;
+                                          });
+            REQUIRE(order.size() == count);
+            for (std::size_t i = 0; i < count; ++i) {
+                CHECK(order[i] == i);
+                const auto t = xf.transform<float>(p[i], with_normals ? &n[i] : nullptr);
+                const glm::vec4 c(t.clip[0], t.clip[1], t.clip[2], t.clip[3]);
+                const C expected = shader(t.eye, t.normal);
+                CHECK(std::memcmp(&eye[i], &t.eye, sizeof t.eye) == 0);
+                CHECK(std::memcmp(&clip[i], &c, sizeof c) == 0);
+                CHECK(std::memcmp(&out[i], &expected, sizeof(C)) == 0);
+            }
         }
-    }
-    // the vertices differ, so a lane mix-up would show
-    CHECK(!(shader(p[0], n[0]) == shader(p[1], n[1])));
+    const auto t0 = xf.transform<float>(p[0], &n[0]), t1 = xf.transform<float>(p[1], &n[1]);
+    CHECK(!(shader(t0.eye, t0.normal) == shader(t1.eye, t1.normal)));
+    CHECK(double(glm::length(xf.transform<float>(p[5], &n[5]).normal)) == Approx(1.0).epsilon(1e-6)); // unit
 }
 
 TEST_CASE("SIMD vertex lighting renders what scalar vertex lighting renders: Gouraud", "[simd_vertex]") {

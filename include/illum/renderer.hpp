@@ -51,6 +51,49 @@ concept batches_vertex_lighting = lights_vertices_v<I> && requires { typename F:
                                   std::is_same_v<interpolator_varying_t<I, S>, typename S::colour_type> &&
                                   F::vertex_lighting::template accepts<S>;
 
+/// The renderer's per-vertex transform, written once for floats and SIMD batches (lanes run
+/// the float operations, so both give the same bits): eye = model_view (p, 1), clip =
+/// projection eye, normal = safe_normalize(normal_matrix n) (the zero vector for a mesh without
+/// normals). Each product is associated as GLM 0.9.9.8's operators compute it: mat4 * vec4 as
+/// (m0 x + m1 y) + (m2 z + m3 w), mat3 * vec3 as (m0 x + m1 y) + m2 z, component by component
+/// (tests/renderer_test.cpp checks the float instance against glm's operators bit for bit).
+/// With w = 1, m3 w is m3 itself.
+struct vertex_transform {
+    glm::mat4 model_view, projection;
+    glm::mat3 normal_matrix;
+
+    template <class S>
+    struct result {
+        vec3<S> eye;
+        S clip[4];
+        vec3<S> normal;
+    };
+
+    template <class S>
+    ILLUM_ALWAYS_INLINE result<S> transform(const vec3<S>& p, const vec3<S>* n) const noexcept {
+        using E = element_t<S>;
+        const glm::mat4& m = model_view;
+        const auto at = [](float v) { return S(E(v)); };
+        S eye[4];
+        for (int r = 0; r < 4; ++r)
+            eye[r] = (at(m[0][r]) * p.x + at(m[1][r]) * p.y) + (at(m[2][r]) * p.z + at(m[3][r]));
+        result<S> out;
+        out.eye = vec3<S>(eye[0], eye[1], eye[2]);
+        const glm::mat4& q = projection;
+        for (int r = 0; r < 4; ++r)
+            out.clip[r] = (at(q[0][r]) * eye[0] + at(q[1][r]) * eye[1]) + (at(q[2][r]) * eye[2] + at(q[3][r]) * eye[3]);
+        if (n) {
+            const glm::mat3& k = normal_matrix;
+            S c[3];
+            for (int r = 0; r < 3; ++r) c[r] = at(k[0][r]) * n->x + at(k[1][r]) * n->y + at(k[2][r]) * n->z;
+            out.normal = safe_normalize(vec3<S>(c[0], c[1], c[2]), exact_math{});
+        } else {
+            out.normal = vec3<S>(S(E(0)), S(E(0)), S(E(0)));
+        }
+        return out;
+    }
+};
+
 inline bool finite_matrix(const glm::mat4& m) noexcept {
     for (int c = 0; c < 4; ++c)
         for (int r = 0; r < 4; ++r)
@@ -180,25 +223,28 @@ private:
         // varyings; 2 threads, that frame 1.05x faster without it)
         const std::unique_ptr<glm::vec3[]> eye_positions(new glm::vec3[n]);
         const std::unique_ptr<clip_vertex<varying_type>[]> vertices(new clip_vertex<varying_type>[n]);
+        const detail::vertex_transform xf{model_view, projection, normal_matrix};
+        const bool has_normals = !m.normals.empty();
         // eye and clip positions of vertex i; returns its unit eye-space normal (0 without normals)
         const auto transform = [&](std::size_t i) {
-            const glm::vec4 eye = model_view * glm::vec4(m.positions[i], 1.0f);
-            eye_positions[i] = glm::vec3(eye);
-            vertices[i].position = projection * eye;
-            glm::vec3 normal{0, 0, 0};
-            if (!m.normals.empty()) normal = safe_normalize(normal_matrix * m.normals[i], exact_math{});
-            return normal;
+            const auto t = xf.transform<float>(m.positions[i], has_normals ? &m.normals[i] : nullptr);
+            eye_positions[i] = t.eye;
+            vertices[i].position = glm::vec4(t.clip[0], t.clip[1], t.clip[2], t.clip[3]);
+            return t.normal;
         };
         if constexpr (detail::batches_vertex_lighting<Fragments, Interp, shader_type>) {
-            // lit vertices, a batch of L per shader call
+            // transformed and lit vertices, a batch of L per shader call
             using lighting = typename Fragments::vertex_lighting;
             constexpr std::size_t L = lighting::lanes;
             const auto batch_stage = [&](std::size_t k) {
                 const std::size_t first = k * L, count = n - first < L ? n - first : L;
-                glm::vec3 normals[L];
-                for (std::size_t i = 0; i < count; ++i) normals[i] = transform(first + i);
-                lighting::light(shader, &eye_positions[first], normals, count,
-                                [&](std::size_t i, const C& colour) { vertices[first + i].varying = colour; });
+                const auto store = [&](std::size_t i, const glm::vec3& eye, const glm::vec4& clip, const C& colour) {
+                    eye_positions[first + i] = eye;
+                    vertices[first + i].position = clip;
+                    vertices[first + i].varying = colour;
+                };
+                lighting::transform_and_light(shader, xf, &m.positions[first],
+                                              has_normals ? &m.normals[first] : nullptr, count, store);
             };
             const std::size_t batches = (n + L - 1) / L;
             if constexpr (Exec::tiled)

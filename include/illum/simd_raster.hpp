@@ -5,6 +5,7 @@
 #include <type_traits>
 
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include "detail/raster_simd.hpp"
 #include "execution.hpp"
@@ -14,8 +15,9 @@ namespace illum {
 
 namespace detail {
 /// The vertex stage of simd_fragments<B>: interpolators that light their vertices
-/// (lights_vertices_v: Gouraud, flat at a provoking vertex) get B::size() vertices lit per
-/// shader call. Lanes run the scalar call's IEEE operations, as the fragment batches do.
+/// (lights_vertices_v: Gouraud, flat at a provoking vertex) get B::size() vertices transformed
+/// and lit per call (transform_and_light). Lanes run the scalar path's IEEE operations, as the
+/// fragment batches do.
 template <class B>
 struct batched_vertex_lighting {
     static constexpr std::size_t lanes = B::size();
@@ -23,21 +25,48 @@ struct batched_vertex_lighting {
     template <class Shader>
     static constexpr bool accepts = std::is_same_v<typename Shader::value_type, element_t<B>>;
 
-    /// For i in [0, count), 1 <= count <= lanes: store(i, shader(positions[i], normals[i])),
-    /// from one batch evaluation (lanes past `count` repeat the last vertex, their colours are
-    /// dropped).
-    template <class Shader, class Store>
-    static void light(const Shader& shader, const glm::vec3* positions, const glm::vec3* normals, std::size_t count,
-                      const Store& store) noexcept {
+    /// The renderer's vertex transform `xf` (vertex_transform, renderer.hpp: eye and clip
+    /// positions, the unit normal) of vertices [0, count), 1 <= count <= lanes, in lanes, one
+    /// batch for all (`normals` null: zero normals). Lanes past `count` repeat the last vertex.
+    template <class Transform>
+    static auto transform(const Transform& xf, const glm::vec3* positions, const glm::vec3* normals,
+                          std::size_t count) noexcept {
         using E = element_t<B>;
         const std::size_t last = count - 1;
         const auto lanes_of = [&](const glm::vec3* v, int component) {
             return B([&](auto i) { return E(v[std::size_t(i) < last ? std::size_t(i) : last][component]); });
         };
         const batch_vec3<B> p{lanes_of(positions, 0), lanes_of(positions, 1), lanes_of(positions, 2)};
-        const batch_vec3<B> n{lanes_of(normals, 0), lanes_of(normals, 1), lanes_of(normals, 2)};
-        const auto colour = shader(p, n);
-        for (std::size_t i = 0; i < count; ++i) store(i, lane(colour, i));
+        const batch_vec3<B> n = normals ? batch_vec3<B>{lanes_of(normals, 0), lanes_of(normals, 1), lanes_of(normals, 2)}
+                                        : batch_vec3<B>{B(E(0)), B(E(0)), B(E(0))};
+        return xf.template transform<B>(p, normals ? &n : nullptr);
+    }
+
+    /// A transform's eye and clip positions, lanes copied out once (element access to a batch
+    /// goes through memory anyway).
+    struct lanes_out {
+        using E = element_t<B>;
+        alignas(64) E v[7][lanes];
+        template <class T>
+        explicit lanes_out(const T& t) noexcept {
+            const B* parts[7] = {&t.eye.x, &t.eye.y, &t.eye.z, &t.clip[0], &t.clip[1], &t.clip[2], &t.clip[3]};
+            for (int k = 0; k < 7; ++k) parts[k]->copy_to(v[k], std::experimental::element_aligned);
+        }
+        glm::vec3 eye(std::size_t i) const noexcept { return {v[0][i], v[1][i], v[2][i]}; }
+        glm::vec4 clip(std::size_t i) const noexcept { return {v[3][i], v[4][i], v[5][i], v[6][i]}; }
+    };
+
+    /// The renderer's vertex stage for interpolators that light their vertices: transform() of
+    /// vertices [0, count) and the shader at each eye position and normal, one batch for all;
+    /// then store(i, eye, clip, colour) for each i in order. The same bits as
+    /// xf.transform<float> and the shader per vertex.
+    template <class Shader, class Transform, class Store>
+    static void transform_and_light(const Shader& shader, const Transform& xf, const glm::vec3* positions,
+                                    const glm::vec3* normals, std::size_t count, const Store& store) noexcept {
+        const auto t = transform(xf, positions, normals, count);
+        const auto colour = shader(t.eye, t.normal);
+        const lanes_out out(t);
+        for (std::size_t i = 0; i < count; ++i) store(i, out.eye(i), out.clip(i), lane(colour, i));
     }
 };
 } // namespace detail
