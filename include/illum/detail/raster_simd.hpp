@@ -459,17 +459,18 @@ auto interleave_rgb(const B& r, const B& g, const B& b) noexcept {
 #endif
 #if defined(__AVX2__)
     if constexpr (B::size() == 8 && requires(const B& v) { static_cast<__m256>(v); }) {
-        // output float p = 8 o + j is channel p % 3 of lane p / 3: the three channels permuted
-        // to lane p / 3, then blended by channel (immediate masks: bit j set where p % 3 is 1,
-        // for g, or 2, for b)
-        const __m256 vr = static_cast<__m256>(r), vg = static_cast<__m256>(g), vb = static_cast<__m256>(b);
-        const auto put = [&]<int G, int Bl>(__m256i lane) {
-            const __m256 rg = _mm256_blend_ps(_mm256_permutevar8x32_ps(vr, lane), _mm256_permutevar8x32_ps(vg, lane), G);
-            return B(_mm256_blend_ps(rg, _mm256_permutevar8x32_ps(vb, lane), Bl));
-        };
-        return rgb_lanes<B, true>{{put.template operator()<0x92, 0x24>(_mm256_setr_epi32(0, 0, 0, 1, 1, 1, 2, 2)),
-                                        put.template operator()<0x24, 0x49>(_mm256_setr_epi32(2, 3, 3, 3, 4, 4, 4, 5)),
-                                        put.template operator()<0x49, 0x92>(_mm256_setr_epi32(5, 5, 6, 6, 6, 7, 7, 7))}};
+        // Within each 128-bit half (pixels 0-3, 4-7): r rotated to (r0 r3 r2 r1), g to
+        // (g1 g0 g3 g2), b to (b2 b1 b0 b3), then blended into (r0 g0 b0 r1), (g1 b1 r2 g2),
+        // (b2 r3 g3 b3); the halves are then paired across the two halves. In-lane shuffles and
+        // blends, three lane-crossing permutes (nine with per-vector lane permutes).
+        const __m256 a = _mm256_permute_ps(static_cast<__m256>(r), _MM_SHUFFLE(1, 2, 3, 0));
+        const __m256 e = _mm256_permute_ps(static_cast<__m256>(g), _MM_SHUFFLE(2, 3, 0, 1));
+        const __m256 c = _mm256_permute_ps(static_cast<__m256>(b), _MM_SHUFFLE(3, 0, 1, 2));
+        const __m256 o0 = _mm256_blend_ps(_mm256_blend_ps(a, e, 0x22), c, 0x44); // r0 g0 b0 r1 | r4 g4 b4 r5
+        const __m256 o1 = _mm256_blend_ps(_mm256_blend_ps(a, e, 0x99), c, 0x22); // g1 b1 r2 g2 | g5 b5 r6 g6
+        const __m256 o2 = _mm256_blend_ps(_mm256_blend_ps(a, e, 0x44), c, 0x99); // b2 r3 g3 b3 | b6 r7 g7 b7
+        return rgb_lanes<B, true>{{B(_mm256_permute2f128_ps(o0, o1, 0x20)), B(_mm256_permute2f128_ps(o2, o0, 0x30)),
+                                   B(_mm256_permute2f128_ps(o1, o2, 0x31))}};
     } else
 #endif
     {
