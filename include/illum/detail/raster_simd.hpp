@@ -259,7 +259,10 @@ bool lane_walk_applies(const triangle_walk& walk, const fixed_triangle& tri, int
 /// B::size() pixels from the first may be read and written back (lanes that do not pass
 /// unchanged): the group lies inside the row's span, or ctx.rewritable_overrun covers it.
 /// Depth is read and written only at columns of the row's span, or as a whole batch when
-/// `whole` (the pixels of lanes that do not pass get their own values back).
+/// `whole` (the pixels of lanes that do not pass get their own values back). A bounding box
+/// of at most B::size() columns (not trimmed) is walked as one group a row with its lanes' edge
+/// values stepped from row to row (flat 1.02x-1.08x, Gouraud 0.96x-1.03x by A/B against the
+/// per-row 64-bit edge values: one branch and three 64-bit edge evaluations a row fewer).
 template <class B, DepthTest Depth, Interpolation Interp, bool HasDepth, class Pixel, class Chunk>
 void walk_lanes(const raster_context& ctx, const triangle_walk& walk, const fixed_triangle& tri,
                 const render_target<Pixel>& target, const Chunk& chunk) {
@@ -283,58 +286,79 @@ void walk_lanes(const raster_context& ctx, const triangle_walk& walk, const fixe
     // store's next row or its padding, which nothing else touches while the tile is drawn)
     const bool overrun_rewritable = ctx.rewritable_overrun >= lanes;
 
+    // one group of columns from `column` (n of them inside the row's span), its exact edge
+    // values in lanes `ev`
+    const auto group = [&](int row, int column, int n, const I (&ev)[3]) ILLUM_LAMBDA_INLINE {
+        const bool whole = n == lanes || overrun_rewritable;
+        // exact edge values as floats: float(e) >= bias <=> e >= bias (bias is 0 or 1, both
+        // exact, and the conversion is monotonic)
+        B f[3];
+        for (int k = 0; k < 3; ++k) f[k] = stdx::static_simd_cast<B>(ev[k]);
+        auto covered = f[0] >= bias[0] && f[1] >= bias[1] && f[2] >= bias[2];
+        const auto inside = lane_column < B(float(n)); // columns of the span
+        if (n < lanes) covered = covered && inside;
+        if (stdx::none_of(covered)) return;
+        // lanes not covered get e_i = area (b_i = 1): finite, positive weight sums
+        std::array<B, 3> b;
+        for (int k = 0; k < 3; ++k) {
+            where(!covered, f[k]) = area;
+            b[k] = f[k] / area;
+        }
+        auto pass = covered;
+        if constexpr (HasDepth) {
+            const B z = b[0] * z0 + b[1] * z1 + b[2] * z2;
+            B clamped = z;
+            where(z > depth_max, clamped) = depth_max;
+            where(z < depth_min, clamped) = depth_min;
+            float* depth = target.depth.row(row) + column;
+            // unless whole (see above), a masked load and store: lanes past the span neither
+            // read nor write memory
+            B stored(0.0f);
+            if (whole)
+                stored.copy_from(depth, stdx::element_aligned);
+            else
+                where(inside, stored).copy_from(depth, stdx::element_aligned);
+            pass = pass && depth_lanes<Depth>::pass(clamped, stored);
+            if (stdx::none_of(pass)) return;
+            if (whole) { // the stored values kept where lanes fail, one whole store
+                // (AVX2's masked store, vmaskmovps, took 4.1 ns in a loop on Zen 3 against
+                // 0.95 ns for a blend and a whole store; flat 20k 1 light 1 thread 1.07x
+                // faster, Gouraud 1.03x, docs/speed.md)
+                where(pass, stored) = clamped;
+                stored.copy_to(depth, stdx::element_aligned);
+            } else {
+                where(pass, clamped).copy_to(depth, stdx::element_aligned);
+            }
+        }
+        chunk(target.colour.row(row) + column, pass, Interp::weights(b, inv_w), whole);
+    };
+
+    if (!walk.trim && tri.column_end - tri.column_begin <= lanes) {
+        // a bounding box of at most one group of columns: one group a row from column_begin,
+        // its lanes' edge values stepped from row to row in 32-bit lanes (exact: each is an
+        // edge value inside the box that edges_fit_32 bounds; no step past the last row)
+        const int n = tri.column_end - tri.column_begin;
+        I ev[3], row_step[3];
+        for (int k = 0; k < 3; ++k) {
+            ev[k] = I(std::int32_t(walk.edge_at(k, tri.column_begin, tri.row_begin))) + lane_step[k];
+            row_step[k] = I(std::int32_t(walk.step_y[k] << walk.bits));
+        }
+        for (int row = tri.row_begin;;) {
+            group(row, tri.column_begin, n, ev);
+            if (++row == tri.row_end) break;
+            for (int k = 0; k < 3; ++k) ev[k] += row_step[k];
+        }
+        return;
+    }
     for (int row = tri.row_begin; row < tri.row_end; ++row) {
         int begin, end;
         std::int64_t e[3];
         if (!walk.row_span(tri, row, begin, end, e)) continue;
-        Pixel* colour_row = target.colour.row(row);
-        [[maybe_unused]] float* depth_row = nullptr;
-        if constexpr (HasDepth) depth_row = target.depth.row(row);
         for (int column = begin; column < end;
              column += lanes, e[0] += chunk_step[0], e[1] += chunk_step[1], e[2] += chunk_step[2]) {
-            const int n = end - column < lanes ? end - column : lanes; // lanes inside the span
-            const bool whole = n == lanes || overrun_rewritable;
-            // exact edge values as floats: float(e) >= bias <=> e >= bias (bias is 0 or 1, both
-            // exact, and the conversion is monotonic)
-            B f[3];
-            for (int k = 0; k < 3; ++k) f[k] = stdx::static_simd_cast<B>(I(std::int32_t(e[k])) + lane_step[k]);
-            auto covered = f[0] >= bias[0] && f[1] >= bias[1] && f[2] >= bias[2];
-            const auto inside = lane_column < B(float(n)); // columns of the span
-            if (n < lanes) covered = covered && inside;
-            if (stdx::none_of(covered)) continue;
-            // lanes not covered get e_i = area (b_i = 1): finite, positive weight sums
-            std::array<B, 3> b;
-            for (int k = 0; k < 3; ++k) {
-                where(!covered, f[k]) = area;
-                b[k] = f[k] / area;
-            }
-            auto pass = covered;
-            if constexpr (HasDepth) {
-                const B z = b[0] * z0 + b[1] * z1 + b[2] * z2;
-                B clamped = z;
-                where(z > depth_max, clamped) = depth_max;
-                where(z < depth_min, clamped) = depth_min;
-                float* depth = depth_row + column;
-                // unless whole (see above), a masked load and store: lanes past the span neither
-                // read nor write memory
-                B stored(0.0f);
-                if (whole)
-                    stored.copy_from(depth, stdx::element_aligned);
-                else
-                    where(inside, stored).copy_from(depth, stdx::element_aligned);
-                pass = pass && depth_lanes<Depth>::pass(clamped, stored);
-                if (stdx::none_of(pass)) continue;
-                if (whole) { // the stored values kept where lanes fail, one whole store
-                    // (AVX2's masked store, vmaskmovps, took 4.1 ns in a loop on Zen 3 against
-                    // 0.95 ns for a blend and a whole store; flat 20k 1 light 1 thread 1.07x
-                    // faster, Gouraud 1.03x, docs/speed.md)
-                    where(pass, stored) = clamped;
-                    stored.copy_to(depth, stdx::element_aligned);
-                } else {
-                    where(pass, clamped).copy_to(depth, stdx::element_aligned);
-                }
-            }
-            chunk(colour_row + column, pass, Interp::weights(b, inv_w), whole);
+            const I ev[3] = {I(std::int32_t(e[0])) + lane_step[0], I(std::int32_t(e[1])) + lane_step[1],
+                             I(std::int32_t(e[2])) + lane_step[2]};
+            group(row, column, end - column < lanes ? end - column : lanes, ev);
         }
     }
 }
