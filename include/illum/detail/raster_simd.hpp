@@ -260,9 +260,10 @@ bool lane_walk_applies(const triangle_walk& walk, const fixed_triangle& tri, int
 /// unchanged): the group lies inside the row's span, or ctx.rewritable_overrun covers it.
 /// Depth is read and written only at columns of the row's span, or as a whole batch when
 /// `whole` (the pixels of lanes that do not pass get their own values back). A bounding box
-/// of at most B::size() columns (not trimmed) is walked as one group a row with its lanes' edge
-/// values stepped from row to row (flat 1.02x-1.08x, Gouraud 0.96x-1.03x by A/B against the
-/// per-row 64-bit edge values: one branch and three 64-bit edge evaluations a row fewer).
+/// of at most 2 B::size() columns (those rows are not trimmed) is walked as one or two groups
+/// a row with their lanes' edge values stepped from row to row, instead of three 64-bit edge
+/// evaluations and a loop over the groups a row (A/B: one group, flat 1.02x-1.08x, Gouraud
+/// 0.96x-1.03x; then up to two, 1.00x-1.07x more).
 template <class B, DepthTest Depth, Interpolation Interp, bool HasDepth, class Pixel, class Chunk>
 void walk_lanes(const raster_context& ctx, const triangle_walk& walk, const fixed_triangle& tri,
                 const render_target<Pixel>& target, const Chunk& chunk) {
@@ -333,20 +334,27 @@ void walk_lanes(const raster_context& ctx, const triangle_walk& walk, const fixe
         chunk(target.colour.row(row) + column, pass, Interp::weights(b, inv_w), whole);
     };
 
-    if (!walk.trim && tri.column_end - tri.column_begin <= lanes) {
-        // a bounding box of at most one group of columns: one group a row from column_begin,
-        // its lanes' edge values stepped from row to row in 32-bit lanes (exact: each is an
-        // edge value inside the box that edges_fit_32 bounds; no step past the last row)
-        const int n = tri.column_end - tri.column_begin;
-        I ev[3], row_step[3];
+    if (!walk.trim && tri.column_end - tri.column_begin <= 2 * lanes) {
+        // a bounding box of at most two groups of columns: one or two groups a row from
+        // column_begin, their lanes' edge values stepped from row to row in 32-bit lanes
+        // (exact: each is an edge value inside the box that edges_fit_32 bounds; no step past
+        // the last row)
+        const int width = tri.column_end - tri.column_begin;
+        const bool two = width > lanes;
+        I ev[3], ev2[3], row_step[3];
         for (int k = 0; k < 3; ++k) {
             ev[k] = I(std::int32_t(walk.edge_at(k, tri.column_begin, tri.row_begin))) + lane_step[k];
+            ev2[k] = ev[k] + I(std::int32_t(walk.column_step[k] * lanes));
             row_step[k] = I(std::int32_t(walk.step_y[k] << walk.bits));
         }
         for (int row = tri.row_begin;;) {
-            group(row, tri.column_begin, n, ev);
+            group(row, tri.column_begin, two ? lanes : width, ev);
+            if (two) group(row, tri.column_begin + lanes, width - lanes, ev2);
             if (++row == tri.row_end) break;
-            for (int k = 0; k < 3; ++k) ev[k] += row_step[k];
+            for (int k = 0; k < 3; ++k) {
+                ev[k] += row_step[k];
+                ev2[k] += row_step[k];
+            }
         }
         return;
     }
