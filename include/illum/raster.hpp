@@ -353,12 +353,21 @@ inline bool orient_snapped(const raster_context& ctx, const std::int64_t* x, con
     const int bits = ctx.subpixel_bits;
     cross = fixed_cross(x, y);
     if (cross == 0) return false;
-    const int order[3] = {0, cross > 0 ? 1 : 2, cross > 0 ? 2 : 1};
+    // corners 0, 1, 2 when clockwise on screen (cross > 0), else 0, 2, 1: selects, not loads
+    // through an index array (which waited on the corners just stored: 4 % of the Gouraud
+    // 200k frame in perf)
+    const bool clockwise = cross > 0;
+    out.x[0] = x[0];
+    out.y[0] = y[0];
+    out.slot[0] = 0;
+    out.x[1] = clockwise ? x[1] : x[2];
+    out.y[1] = clockwise ? y[1] : y[2];
+    out.slot[1] = clockwise ? 1 : 2;
+    out.x[2] = clockwise ? x[2] : x[1];
+    out.y[2] = clockwise ? y[2] : y[1];
+    out.slot[2] = clockwise ? 2 : 1;
     std::int64_t xmin = x[0], xmax = x[0], ymin = y[0], ymax = y[0];
     for (int i = 0; i < 3; ++i) {
-        out.x[i] = x[order[i]];
-        out.y[i] = y[order[i]];
-        out.slot[i] = order[i];
         xmin = x[i] < xmin ? x[i] : xmin;
         xmax = x[i] > xmax ? x[i] : xmax;
         ymin = y[i] < ymin ? y[i] : ymin;
