@@ -334,6 +334,8 @@ inline std::int64_t fixed_cross(const std::int64_t* x, const std::int64_t* y) no
 /// no pixel centre of the scissor box. `cross` gets the signed doubled area before orienting.
 inline bool orient_snapped(const raster_context& ctx, const std::int64_t* x, const std::int64_t* y,
                            fixed_triangle& out, std::int64_t& cross) noexcept;
+inline bool orient_crossed(const raster_context& ctx, const std::int64_t* x, const std::int64_t* y,
+                           std::int64_t cross, fixed_triangle& out) noexcept;
 
 inline bool snap_triangle(const raster_context& ctx, const window_vertex* v, fixed_triangle& out,
                           std::int64_t& cross) noexcept {
@@ -350,9 +352,15 @@ inline bool snap_triangle(const raster_context& ctx, const window_vertex* v, fix
 /// centres on integer multiples of 2^bits).
 inline bool orient_snapped(const raster_context& ctx, const std::int64_t* x, const std::int64_t* y,
                            fixed_triangle& out, std::int64_t& cross) noexcept {
-    const int bits = ctx.subpixel_bits;
     cross = fixed_cross(x, y);
-    if (cross == 0) return false;
+    return cross != 0 && orient_crossed(ctx, x, y, cross, out);
+}
+
+/// orient_snapped for a triangle whose signed doubled area `cross` = fixed_cross(x, y) != 0 is
+/// known.
+inline bool orient_crossed(const raster_context& ctx, const std::int64_t* x, const std::int64_t* y,
+                           std::int64_t cross, fixed_triangle& out) noexcept {
+    const int bits = ctx.subpixel_bits;
     // corners 0, 1, 2 when clockwise on screen (cross > 0), else 0, 2, 1: selects, not loads
     // through an index array (which waited on the corners just stored: 4 % of the Gouraud
     // 200k frame in perf)
@@ -398,6 +406,10 @@ inline bool survives_cull(cull_mode cull, bool front_facing) noexcept {
 
 /// Facing of a triangle whose image-space doubled area is `cross` (< 0: GL counter-clockwise).
 inline bool is_front_facing(const raster_context& ctx, double cross) noexcept {
+    const bool ccw = cross < 0;
+    return ccw == ctx.ccw_is_front;
+}
+inline bool is_front_facing(const raster_context& ctx, std::int64_t cross) noexcept {
     const bool ccw = cross < 0;
     return ccw == ctx.ccw_is_front;
 }
@@ -635,11 +647,14 @@ inline triangle_path classify_prepared(const raster_context& ctx, const prepared
     if (v[0]->code & v[1]->code & v[2]->code) return triangle_path::rejected; // entirely outside one plane
     if (!(v[0]->drawable && v[1]->drawable && v[2]->drawable)) return triangle_path::clipped;
     const std::int64_t x[3] = {v[0]->x, v[1]->x, v[2]->x}, y[3] = {v[0]->y, v[1]->y, v[2]->y};
-    for (int i = 0; i < 3; ++i) out.win[i] = v[i]->win;
-    std::int64_t cross = 0;
-    if (!orient_snapped(ctx, x, y, out.tri, cross)) return triangle_path::rejected;
-    out.front = is_front_facing(ctx, double(cross));
+    // facing and culling before the bounding box: culled triangles (half of a closed mesh's)
+    // skip it; either test alone rejects, so the order does not change the result
+    const std::int64_t cross = fixed_cross(x, y);
+    if (cross == 0) return triangle_path::rejected;
+    out.front = is_front_facing(ctx, cross);
     if (!survives_cull(ctx.cull, out.front)) return triangle_path::rejected;
+    if (!orient_crossed(ctx, x, y, cross, out.tri)) return triangle_path::rejected;
+    for (int i = 0; i < 3; ++i) out.win[i] = v[i]->win;
     return triangle_path::direct;
 }
 
