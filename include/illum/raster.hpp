@@ -404,13 +404,11 @@ inline bool survives_cull(cull_mode cull, bool front_facing) noexcept {
     return false;
 }
 
-/// Facing of a triangle whose image-space doubled area is `cross` (< 0: GL counter-clockwise).
-inline bool is_front_facing(const raster_context& ctx, double cross) noexcept {
-    const bool ccw = cross < 0;
-    return ccw == ctx.ccw_is_front;
-}
-inline bool is_front_facing(const raster_context& ctx, std::int64_t cross) noexcept {
-    const bool ccw = cross < 0;
+/// Facing of a triangle whose image-space doubled area is `cross` (< 0: GL counter-clockwise);
+/// the exact integer area of a snapped triangle, or a clipped polygon's sum in double.
+template <class T>
+inline bool is_front_facing(const raster_context& ctx, T cross) noexcept {
+    const bool ccw = cross < T(0);
     return ccw == ctx.ccw_is_front;
 }
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <span>
 #include <type_traits>
 
 #include <glm/vec3.hpp>
@@ -31,15 +32,10 @@ struct batched_vertex_lighting {
     template <class Transform>
     static auto transform(const Transform& xf, const glm::vec3* positions, const glm::vec3* normals,
                           std::size_t count) noexcept {
-        using E = element_t<B>;
-        const std::size_t last = count - 1;
-        const auto lanes_of = [&](const glm::vec3* v, int component) {
-            return B([&](auto i) { return E(v[std::size_t(i) < last ? std::size_t(i) : last][component]); });
-        };
-        const batch_vec3<B> p{lanes_of(positions, 0), lanes_of(positions, 1), lanes_of(positions, 2)};
-        const batch_vec3<B> n = normals ? batch_vec3<B>{lanes_of(normals, 0), lanes_of(normals, 1), lanes_of(normals, 2)}
-                                        : batch_vec3<B>{B(E(0)), B(E(0)), B(E(0))};
-        return xf.template transform<B>(p, normals ? &n : nullptr);
+        const batch_vec3<B> p = load_lanes<B>(std::span<const glm::vec3>(positions, count), 0);
+        if (!normals) return xf.template transform<B>(p, nullptr);
+        const batch_vec3<B> n = load_lanes<B>(std::span<const glm::vec3>(normals, count), 0);
+        return xf.template transform<B>(p, &n);
     }
 
     /// A transform's eye and clip positions, lanes copied out once (element access to a batch
