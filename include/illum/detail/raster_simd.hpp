@@ -96,7 +96,9 @@ struct phong_fragment_queue {
     /// destination pixel + i (count < shade_lanes). With AVX-512 and 16-lane native batches the kept
     /// lanes are packed in registers (vcompressps / vpcompressq, register forms: their memory
     /// forms are microcoded on some cores) and stored whole past `count` (the queue has room for
-    /// two batches); otherwise lane by lane through append().
+    /// two batches); with AVX2 and 8-lane batches, left-packed by one permute a component from
+    /// a table of the 256 masks and stored whole the same way; otherwise lane by lane through
+    /// append().
     void append_lanes(colour_type* pixel, const B (&value)[components], const typename B::mask_type& pass) noexcept {
 #if defined(__AVX512F__)
         if constexpr (lanes == 16 && requires(const B& v, const typename B::mask_type& m) {
@@ -117,6 +119,38 @@ struct phong_fragment_queue {
             const std::size_t after_low = n + std::size_t(__builtin_popcount(keep_low));
             _mm512_storeu_si512(&destination[after_low], _mm512_maskz_compress_epi64(keep_high, high));
             count = after_low + std::size_t(__builtin_popcount(keep_high));
+            return;
+        }
+#endif
+#if defined(__AVX2__)
+        if constexpr (lanes == 8 && requires(const B& v) { static_cast<__m256>(v); }) {
+            // left-packed by a permute whose indices (the kept lanes in order, one byte each)
+            // come from a table of the 256 masks; each component and the destinations stored
+            // whole past `count` (the queue has room for a walk batch more)
+            static constexpr auto packed_lanes = [] {
+                std::array<std::uint64_t, 256> t{};
+                for (unsigned m = 0; m < 256; ++m)
+                    for (unsigned i = 0, n = 0; i < 8; ++i)
+                        if (m >> i & 1u) t[m] |= std::uint64_t(i) << (8 * n++);
+                return t;
+            }();
+            B passing(0.0f);
+            where(pass, passing) = B(-1.0f);
+            const unsigned keep = unsigned(_mm256_movemask_ps(static_cast<__m256>(passing)));
+            const std::uint64_t order = packed_lanes[keep];
+            const __m128i order_bytes = _mm_cvtsi64_si128(static_cast<long long>(order));
+            const __m256i index = _mm256_cvtepu8_epi32(order_bytes);
+            const std::size_t n = count; // a local: the intrinsic stores may alias any member
+            for (std::size_t k = 0; k < components; ++k)
+                _mm256_storeu_ps(&component[k][n], _mm256_permutevar8x32_ps(static_cast<__m256>(value[k]), index));
+            const __m256i base = _mm256_set1_epi64x(static_cast<long long>(reinterpret_cast<std::uintptr_t>(pixel)));
+            const __m256i step = _mm256_set1_epi64x(static_cast<long long>(sizeof(colour_type)));
+            const __m256i low = _mm256_cvtepu8_epi64(order_bytes), high = _mm256_cvtepu8_epi64(_mm_srli_si128(order_bytes, 4));
+            _mm256_storeu_si256(reinterpret_cast<__m256i*>(&destination[n]),
+                                _mm256_add_epi64(base, _mm256_mul_epu32(low, step)));
+            _mm256_storeu_si256(reinterpret_cast<__m256i*>(&destination[n + 4]),
+                                _mm256_add_epi64(base, _mm256_mul_epu32(high, step)));
+            count = n + std::size_t(__builtin_popcount(keep));
             return;
         }
 #endif
