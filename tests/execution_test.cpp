@@ -196,6 +196,90 @@ TEST_CASE("draw_triangles with an execution policy matches draw_triangles", "[ex
     }
 }
 
+TEST_CASE("draw_tiled's late-vertex hook flags exactly the corners of binned triangles", "[execution]") {
+    // unshared corners (three per triangle), all in front of the eye and between near and far
+    // (no clipping path): a triangle is binned unless culled or entirely outside one side
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<float> coordinate(-1.4f, 1.4f), depth(-0.9f, 0.9f), w(0.5f, 2.0f);
+    std::vector<clip_vertex<gray_f>> vertices;
+    std::vector<std::uint32_t> indices;
+    const int triangles = 300, outside = 20; // the last `outside` triangles lie right of x = w
+    for (int t = 0; t < triangles; ++t)
+        for (int k = 0; k < 3; ++k) {
+            const float ww = w(rng), x = t < triangles - outside ? coordinate(rng) : 1.1f + 0.3f * std::abs(coordinate(rng));
+            vertices.push_back({{x * ww, coordinate(rng) * ww, depth(rng) * ww, ww}, gray_f::gray_level(float(t + 1))});
+            indices.push_back(std::uint32_t(vertices.size() - 1));
+        }
+    const int width = 85, height = 71;
+    const auto flags_for = [&](cull_mode cull, unsigned threads) {
+        raster_options options;
+        options.view = {0, 0, width, height};
+        options.cull = cull;
+        const detail::raster_context ctx = detail::make_context(options, width, height);
+        image<gray_f> colour(width, height, gray_f::zero());
+        image<float> depth_image(width, height, 1.0f);
+        std::vector<std::uint8_t> flags;
+        int calls = 0;
+        const auto record = [&](std::span<const std::uint8_t> used) {
+            ++calls;
+            flags.assign(used.begin(), used.end());
+        };
+        detail::draw_tiled<depth_less, perspective_correct, true>(
+            threads, 16, id_program{}, [](id_program&, std::size_t) {}, ctx,
+            std::span<const clip_vertex<gray_f>>(vertices), indices, 2,
+            render_target<gray_f>{colour.view(), depth_image.view()}, keep_hdr{}, nullptr, record);
+        REQUIRE(calls == 1);
+        REQUIRE(flags.size() == vertices.size());
+        return flags;
+    };
+    // whether triangle t drawn alone (sequential draw_triangles) writes a pixel
+    const auto draws_alone = [&](int t, cull_mode cull) {
+        raster_options options;
+        options.view = {0, 0, width, height};
+        options.cull = cull;
+        image<gray_f> colour(width, height, gray_f::zero());
+        const std::uint32_t one[3] = {indices[3 * t], indices[3 * t + 1], indices[3 * t + 2]};
+        draw_triangles<depth_less, perspective_correct, keep_hdr>(id_program{}, options,
+                                                                  std::span<const clip_vertex<gray_f>>(vertices), one,
+                                                                  2, {colour.view(), {}});
+        bool any = false;
+        colour.view().for_each([&](const gray_f& g) { any = any || g[0] > 0; });
+        return any;
+    };
+    const auto flagged = [](const std::vector<std::uint8_t>& f, int t) {
+        const bool a = f[3 * t] != 0, b = f[3 * t + 1] != 0, c = f[3 * t + 2] != 0;
+        CHECK((a == b && b == c)); // a triangle's corners are flagged together
+        return a;
+    };
+    for (unsigned threads : {1u, 2u, 3u}) {
+        INFO("threads " << threads);
+        const auto none = flags_for(cull_mode::none, threads), back = flags_for(cull_mode::back, threads),
+                   front = flags_for(cull_mode::front, threads), both = flags_for(cull_mode::front_and_back, threads);
+        int drawn = 0, back_count = 0, front_count = 0;
+        for (int t = 0; t < triangles; ++t) {
+            INFO("triangle " << t);
+            // binned without culling = binned facing front or facing back, never both
+            CHECK(flagged(none, t) == (flagged(back, t) || flagged(front, t)));
+            CHECK(!(flagged(back, t) && flagged(front, t)));
+            CHECK(!flagged(both, t));
+            if (t >= triangles - outside) CHECK(!flagged(none, t));
+            for (cull_mode cull : {cull_mode::none, cull_mode::back, cull_mode::front}) {
+                const auto& f = cull == cull_mode::none ? none : cull == cull_mode::back ? back : front;
+                if (draws_alone(t, cull)) {
+                    CHECK(flagged(f, t)); // every corner whose varying the draw reads is flagged
+                    drawn += cull == cull_mode::none;
+                }
+            }
+            back_count += flagged(back, t);
+            front_count += flagged(front, t);
+        }
+        // both windings occur, and most triangles draw something
+        CHECK(back_count > triangles / 4);
+        CHECK(front_count > triangles / 4);
+        CHECK(drawn > triangles / 2);
+    }
+}
+
 TEST_CASE("execution policies are checked at the door", "[execution][validation]") {
     const mesh m = uv_sphere(1.f, 4, 6);
     image<C> colour(16, 16);

@@ -49,17 +49,19 @@ mesh soup(int count, unsigned seed) {
 }
 
 template <class Interp, class Fragments, class Math = exact_math, class Exec = sequential_execution>
-image<C> render(const mesh& m, Exec exec = {}, Math math = {}) {
+image<C> render(const mesh& m, Exec exec = {}, Math math = {}, cull_mode cull = cull_mode::none,
+                glm::vec3 offset = glm::vec3(0.0f), const material<C>& mat = test_material()) {
     const int width = 64, height = 48;
     renderer<C, Interp, blinn_phong, all_lights, keep_hdr, infinite_viewer, Math, perspective_correct, depth_less, Exec,
              Fragments>
         r(every_light_kind(), {}, {}, math, {}, {}, exec);
     r.options().view = {0, 0, width, height};
+    r.options().cull = cull;
     image<C> colour(width, height, C{{0.25f, 0.5f, 0.75f}});
     image<float> depth(width, height, 1.0f);
-    const glm::mat4 model_view = glm::translate(glm::mat4(1), glm::vec3(0.0f, 0.0f, -3.0f));
+    const glm::mat4 model_view = glm::translate(glm::mat4(1), glm::vec3(0.0f, 0.0f, -3.0f) + offset);
     const glm::mat4 projection = glm::perspective(glm::radians(60.0f), float(width) / float(height), 0.5f, 10.0f);
-    r.draw({colour.view(), depth.view()}, m, test_material(), model_view, projection);
+    r.draw({colour.view(), depth.view()}, m, mat, model_view, projection);
     return colour;
 }
 
@@ -181,4 +183,31 @@ TEST_CASE("SIMD vertex lighting on a shared-vertex sphere: Gouraud and flat, seq
     CHECK(same_bits(render<gouraud_shading, scalar_fragments>(sphere), render<gouraud_shading, simd_fragments<>>(sphere)));
     CHECK(same_bits(render<flat_shading<>, scalar_fragments>(sphere),
                     render<flat_shading<>, simd_fragments<>>(sphere, tiled_execution{2, 8})));
+}
+
+TEST_CASE("tiled SIMD vertex lighting lights only the corners of binned triangles, with every cull mode",
+          "[simd_vertex]") {
+    // a sphere partly outside the viewport: culled and off-screen triangles' vertices are not lit
+    // (draw_tiled's late-vertex hook), those shared with drawn triangles are, every cull mode
+    const mesh sphere = uv_sphere(1.2f, 11, 16);
+    const glm::vec3 offset(1.3f, -0.4f, 0.0f);
+    for (cull_mode cull : {cull_mode::none, cull_mode::back, cull_mode::front, cull_mode::front_and_back}) {
+        INFO("cull " << int(cull));
+        const image<C> gouraud = render<gouraud_shading, scalar_fragments>(sphere, {}, {}, cull, offset);
+        const image<C> flat = render<flat_shading<>, scalar_fragments>(sphere, {}, {}, cull, offset);
+        if (cull != cull_mode::front_and_back) REQUIRE(changed_pixels(gouraud) > 300);
+        // drawn first each time: a draw that lights every vertex in other colours, so that the
+        // heap blocks the next draw's vertices are likely to reuse hold wrong colours, not the
+        // reference's (a used vertex left unlit would then show)
+        const material<C> decoy(C{{0.9f, 0.1f, 0.4f}}, C{{0.1f, 0.8f, 0.2f}}, C::gray_level(0.1f), 3.0f);
+        for (unsigned threads : {1u, 2u, 3u}) {
+            INFO("threads " << threads);
+            render<gouraud_shading, simd_fragments<>>(sphere, {}, {}, cull, offset, decoy);
+            CHECK(same_bits(gouraud, render<gouraud_shading, simd_fragments<>>(sphere, tiled_execution{threads, 16}, {},
+                                                                               cull, offset)));
+            render<flat_shading<>, simd_fragments<>>(sphere, {}, {}, cull, offset, decoy);
+            CHECK(same_bits(flat, render<flat_shading<>, simd_fragments<>>(sphere, tiled_execution{threads, 8}, {}, cull,
+                                                                           offset)));
+        }
+    }
 }

@@ -343,6 +343,9 @@ void finish_program(const Program& program, const Overflow& overflow) noexcept {
     if constexpr (requires { program.finish(overflow); }) program.finish(overflow);
 }
 
+/// draw_tiled's hook for vertex work deferred until the triangles are binned: none.
+struct no_late_vertices {};
+
 /// Draws indexed triangles with the tiled pipeline (phases 2 and 3 of tiled_execution;
 /// the classification's per-vertex part, prepare_vertex, is computed once per vertex).
 /// `prepare(program, t)` sets per-triangle state of a worker's copy of `program` before
@@ -356,12 +359,17 @@ void finish_program(const Program& program, const Overflow& overflow) noexcept {
 /// else in the target itself, just before its triangles. An rgba8 target (P = rgba8) needs
 /// `clear` (not null): its tiles are always drawn in a tile_store and quantised as they are
 /// written back (tile_store::write_back).
+/// `late_vertices`, unless no_late_vertices, is called once after the binning and before any
+/// triangle is drawn, with one flag per vertex: nonzero exactly for the corners of binned
+/// triangles (those that can draw something), the only vertices whose varyings the draw
+/// reads; it completes their varyings (the renderer lights only those vertices there).
 template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Prepare, class Overflow,
-          TargetPixel P>
+          TargetPixel P, class LateVertices = no_late_vertices>
 void draw_tiled(unsigned threads, int tile, const Program& program, const Prepare& prepare,
                 const raster_context& ctx, std::span<const clip_vertex<typename Program::varying>> vertices,
                 std::span<const std::uint32_t> indices, int provoking_slot, const render_target<P>& target,
-                const Overflow& overflow, const clear_values<typename Program::colour_type>* clear = nullptr) {
+                const Overflow& overflow, const clear_values<typename Program::colour_type>* clear = nullptr,
+                const LateVertices& late_vertices = {}) {
     using C = typename Program::colour_type;
     constexpr bool encoded = !std::is_same_v<P, C>;
     static_assert(!encoded || std::is_same_v<P, rgba8>, "a target's pixels are the colour type or rgba8");
@@ -386,6 +394,9 @@ void draw_tiled(unsigned threads, int tile, const Program& program, const Prepar
         std::int32_t c0, c1, r0, r1;
     };
     const std::unique_ptr<tile_range[]> ranges(new tile_range[triangles]);
+    constexpr bool marks = !std::is_same_v<LateVertices, no_late_vertices>;
+    // binners may mark a shared vertex at once: relaxed atomic byte stores (plain stores on x86)
+    const std::unique_ptr<std::uint8_t[]> used(marks ? new std::uint8_t[vertices.size()]() : nullptr);
     const std::size_t tiles = grid.count();
     const unsigned binners = unsigned(
         std::max<std::size_t>(1, std::min<std::size_t>({threads, triangles, max_bin_counters / tiles})));
@@ -408,8 +419,12 @@ void draw_tiled(unsigned threads, int tile, const Program& program, const Prepar
             ranges[t] = {grid.tile_of(box[0] - grid.x0), grid.tile_of(box[1] - 1 - grid.x0) + 1,
                          grid.tile_of(box[2] - grid.y0), grid.tile_of(box[3] - 1 - grid.y0) + 1};
             each_tile(ranges[t], [&](std::size_t k) { ++count[k]; });
+            if constexpr (marks)
+                for (std::size_t k = 0; k < 3; ++k)
+                    std::atomic_ref<std::uint8_t>(used[indices[3 * t + k]]).store(1, std::memory_order_relaxed);
         }
     });
+    if constexpr (marks) late_vertices(std::span<const std::uint8_t>(used.get(), vertices.size()));
     // phase 2c: tile k's list is binner 0's triangles of k, then binner 1's, ...: submission
     // order; each binner then writes its triangles from its own first slot in every list
     std::vector<std::size_t> start(tiles + 1);

@@ -232,7 +232,41 @@ private:
             vertices[i].position = glm::vec4(t.clip[0], t.clip[1], t.clip[2], t.clip[3]);
             return t.normal;
         };
-        if constexpr (detail::batches_vertex_lighting<Fragments, Interp, shader_type>) {
+        // tiled with batched vertex lighting: vertices are transformed here and lit once the
+        // triangles are binned, only those that are corners of binned triangles (late_lighting
+        // below): culled and off-screen triangles' vertices are never lit
+        constexpr bool lights_late = detail::batches_vertex_lighting<Fragments, Interp, shader_type> && Exec::tiled;
+        [[maybe_unused]] const auto late_lighting = [&] {
+            if constexpr (lights_late) {
+                return [&](std::span<const std::uint8_t> used) {
+                    using lighting = typename Fragments::vertex_lighting;
+                    constexpr std::size_t L = lighting::lanes;
+                    detail::parallel_for(execution_.thread_count(), (n + L - 1) / L, [&](std::size_t k) {
+                        const std::size_t first = k * L, count = n - first < L ? n - first : L;
+                        bool any = false;
+                        for (std::size_t i = 0; i < count; ++i) any = any || used[first + i] != 0;
+                        if (!any) return;
+                        lighting::light(shader, xf, &m.positions[first], has_normals ? &m.normals[first] : nullptr,
+                                        count,
+                                        [&](std::size_t i, const C& colour) { vertices[first + i].varying = colour; });
+                    });
+                };
+            } else {
+                return detail::no_late_vertices{};
+            }
+        }();
+        if constexpr (lights_late) {
+            using lighting = typename Fragments::vertex_lighting;
+            constexpr std::size_t L = lighting::lanes;
+            detail::parallel_for(execution_.thread_count(), (n + L - 1) / L, [&](std::size_t k) {
+                const std::size_t first = k * L, count = n - first < L ? n - first : L;
+                lighting::transform_only(xf, &m.positions[first], count,
+                                         [&](std::size_t i, const glm::vec3& eye, const glm::vec4& clip) {
+                                             if constexpr (uses_face_normal_v<Interp>) eye_positions[first + i] = eye;
+                                             vertices[first + i].position = clip;
+                                         });
+            });
+        } else if constexpr (detail::batches_vertex_lighting<Fragments, Interp, shader_type>) {
             // transformed and lit vertices, a batch of L per shader call
             using lighting = typename Fragments::vertex_lighting;
             constexpr std::size_t L = lighting::lanes;
@@ -246,11 +280,7 @@ private:
                 lighting::transform_and_light(shader, xf, &m.positions[first],
                                               has_normals ? &m.normals[first] : nullptr, count, store);
             };
-            const std::size_t batches = (n + L - 1) / L;
-            if constexpr (Exec::tiled)
-                detail::parallel_for(execution_.thread_count(), batches, batch_stage);
-            else
-                for (std::size_t k = 0; k < batches; ++k) batch_stage(k);
+            for (std::size_t k = 0, batches = (n + L - 1) / L; k < batches; ++k) batch_stage(k);
         } else {
             const auto vertex_stage = [&](std::size_t i) {
                 const glm::vec3 normal = transform(i);
@@ -282,7 +312,7 @@ private:
                 detail::draw_tiled<Depth, ScreenInterpolation, HasDepth>(
                     execution_.thread_count(), execution_.tile_size(), program, prepare, ctx,
                     std::span<const clip_vertex<varying_type>>(vertices.get(), n), std::span<const std::uint32_t>(m.indices),
-                    provoking_slot_v<Interp>, target, overflow_, clear);
+                    provoking_slot_v<Interp>, target, overflow_, clear, late_lighting);
             } else {
                 if (clear) clear_target(target, *clear);
                 for (std::size_t t = 0; t + 2 < m.indices.size(); t += 3) {

@@ -64,6 +64,30 @@ struct batched_vertex_lighting {
         const lanes_out out(t);
         for (std::size_t i = 0; i < count; ++i) store(i, out.eye(i), out.clip(i), lane(colour, i));
     }
+
+    /// The tiled renderer's vertex stage in two steps, so that only vertices of triangles that
+    /// can draw something are lit: first transform_only() of vertices [0, count) (positions
+    /// only), store(i, eye, clip) for each i in order; later, for the batches with such
+    /// vertices, light(): the same transform() again with the normals (cheaper than keeping
+    /// them in memory) and the shader, then store(i, colour). Together the same bits as
+    /// transform_and_light.
+    template <class Transform, class Store>
+    static void transform_only(const Transform& xf, const glm::vec3* positions, std::size_t count,
+                               const Store& store) noexcept {
+        const auto t = transform(xf, positions, nullptr, count);
+        const lanes_out out(t);
+        // count <= lanes (the precondition) spelled out: GCC 12 -O3 otherwise warns of reads
+        // past the lanes it cannot bound
+        for (std::size_t i = 0; i < count && i < lanes; ++i) store(i, out.eye(i), out.clip(i));
+    }
+
+    template <class Shader, class Transform, class Store>
+    static void light(const Shader& shader, const Transform& xf, const glm::vec3* positions, const glm::vec3* normals,
+                      std::size_t count, const Store& store) noexcept {
+        const auto t = transform(xf, positions, normals, count);
+        const auto colour = shader(t.eye, t.normal);
+        for (std::size_t i = 0; i < count; ++i) store(i, lane(colour, i));
+    }
 };
 } // namespace detail
 
