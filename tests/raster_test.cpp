@@ -792,3 +792,37 @@ TEST_CASE("watertight: front faces of a closed sphere under glm::perspective til
     CHECK(holes == 0);
     CHECK(inside > 2000);
 }
+
+TEST_CASE("the walk's scaled 1/w: float quotients equal the double quotients rounded to float",
+          "[raster][interpolation]") {
+    // make_triangle_walk divides in float; the reference is the double quotient, at least
+    // min_scaled_inv_w, rounded to float (what it computed before, and what the weights assume)
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<float> mantissa(1.0f, 2.0f);
+    std::uniform_int_distribution<int> exponent(-120, 100), slot(0, 2);
+    detail::raster_context ctx{};
+    ctx.subpixel_bits = 8;
+    detail::fixed_triangle tri{};
+    tri.slot[0] = 0, tri.slot[1] = 1, tri.slot[2] = 2;
+    tri.twice_area = 1;
+    int floors = 0, ones = 0;
+    for (int trial = 0; trial < 200000; ++trial) {
+        detail::window_vertex win[3]{};
+        for (auto& v : win) v.inv_w = std::ldexp(mantissa(rng), exponent(rng));
+        if (trial % 7 == 0) win[slot(rng)].inv_w = win[slot(rng)].inv_w; // ties for the largest
+        const detail::triangle_walk walk = detail::make_triangle_walk(ctx, tri, win);
+        double largest = std::max({double(win[0].inv_w), double(win[1].inv_w), double(win[2].inv_w)});
+        for (int k = 0; k < 3; ++k) {
+            const double s = double(win[k].inv_w) / largest;
+            const float expected = float(std::max(s, detail::min_scaled_inv_w));
+            if (walk.inv_w[std::size_t(k)] != expected) {
+                INFO("inv_w " << win[0].inv_w << " " << win[1].inv_w << " " << win[2].inv_w << " corner " << k);
+                CHECK(walk.inv_w[std::size_t(k)] == expected);
+            }
+            floors += expected == float(detail::min_scaled_inv_w);
+            ones += expected == 1.0f;
+        }
+    }
+    CHECK(floors > 1000); // the floor is reached
+    CHECK(ones >= 200000); // the largest is exactly 1
+}

@@ -117,7 +117,8 @@ TEST_CASE("simd_fragments lights the vertices of Gouraud and provoking-vertex fl
     STATIC_REQUIRE(std::is_same_v<interpolator_varying_t<flat_shading<>, S>, C>);
 }
 
-TEST_CASE("batched transform and lighting store each vertex's transform and shader(eye, N), bit for bit",
+TEST_CASE("batched transform and lighting store each vertex's transform and shader(eye, N), bit for bit; so do "
+          "transform_only and light",
           "[simd_vertex]") {
     const auto shader = make_shader(test_material(), every_light_kind());
     using lighting = simd_fragments<stdx::fixed_size_simd<float, 8>>::vertex_lighting;
@@ -150,6 +151,25 @@ TEST_CASE("batched transform and lighting store each vertex's transform and shad
                                               out[i] = colour;
                                           });
             REQUIRE(order.size() == count);
+            // the tiled renderer's two steps: transform_only, then light (transform and shader again)
+            std::vector<std::size_t> order_transformed, order_lit;
+            glm::vec3 eye2[8]{};
+            glm::vec4 clip2[8]{};
+            C out2[8]{};
+            lighting::transform_only(xf, p, count, [&](std::size_t i, const glm::vec3& e, const glm::vec4& c) {
+                order_transformed.push_back(i);
+                eye2[i] = e;
+                clip2[i] = c;
+            });
+            lighting::light(shader, xf, p, with_normals ? n : nullptr, count, [&](std::size_t i, const C& colour) {
+                order_lit.push_back(i);
+                out2[i] = colour;
+            });
+            CHECK(order_transformed == order);
+            CHECK(order_lit == order);
+            CHECK(std::memcmp(eye2, eye, sizeof eye) == 0);
+            CHECK(std::memcmp(clip2, clip, sizeof clip) == 0);
+            CHECK(std::memcmp(out2, out, sizeof out) == 0);
             for (std::size_t i = 0; i < count; ++i) {
                 CHECK(order[i] == i);
                 const auto t = xf.transform<float>(p[i], with_normals ? &n[i] : nullptr);

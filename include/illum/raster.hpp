@@ -499,12 +499,17 @@ inline triangle_walk make_triangle_walk(const raster_context& ctx, const fixed_t
     const window_vertex& w0 = win[tri.slot[0]];
     const window_vertex& w1 = win[tri.slot[1]];
     const window_vertex& w2 = win[tri.slot[2]];
-    // 1/w scaled so the largest is 1 (weights only depend on ratios)
-    double largest = w0.inv_w > w1.inv_w ? w0.inv_w : w1.inv_w;
+    // 1/w scaled so the largest is 1 (weights only depend on ratios), at least
+    // min_scaled_inv_w rounded to float: max(float(a / L), float(m)) with a / L and m exact is
+    // float(max(a / L, m)) (rounding is monotonic), and the float quotient of floats a and L is
+    // their double quotient rounded to float (53 >= 2 * 24 + 2 bits: rounding twice cannot
+    // differ from rounding once), so float divisions give what the double ones gave
+    float largest = w0.inv_w > w1.inv_w ? w0.inv_w : w1.inv_w;
     largest = w2.inv_w > largest ? w2.inv_w : largest;
+    constexpr float floor_inv_w = float(min_scaled_inv_w);
     const auto scaled = [&](float inv_w) {
-        const double s = double(inv_w) / largest;
-        return float(s > min_scaled_inv_w ? s : min_scaled_inv_w);
+        const float s = inv_w / largest;
+        return s > floor_inv_w ? s : floor_inv_w;
     };
     w.inv_w = {scaled(w0.inv_w), scaled(w1.inv_w), scaled(w2.inv_w)};
     w.z[0] = w0.z;
