@@ -232,9 +232,10 @@ private:
             vertices[i].position = glm::vec4(t.clip[0], t.clip[1], t.clip[2], t.clip[3]);
             return t.normal;
         };
-        // tiled with batched vertex lighting: vertices are transformed here and lit once the
-        // triangles are binned, only those that are corners of binned triangles (late_lighting
-        // below): culled and off-screen triangles' vertices are never lit
+        // tiled with batched vertex lighting: vertices are transformed below and lit by
+        // late_lighting once the triangles are binned (draw_tiled's late-vertex hook), only the
+        // batches holding a corner of a binned triangle: culled and off-screen triangles'
+        // vertices are never lit
         constexpr bool lights_late = detail::batches_vertex_lighting<Fragments, Interp, shader_type> && Exec::tiled;
         [[maybe_unused]] const auto late_lighting = [&] {
             if constexpr (lights_late) {
@@ -267,7 +268,7 @@ private:
                                          });
             });
         } else if constexpr (detail::batches_vertex_lighting<Fragments, Interp, shader_type>) {
-            // transformed and lit vertices, a batch of L per shader call
+            // sequential: transformed and lit vertices, a batch of L per shader call
             using lighting = typename Fragments::vertex_lighting;
             constexpr std::size_t L = lighting::lanes;
             const auto batch_stage = [&](std::size_t k) {
