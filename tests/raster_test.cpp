@@ -826,3 +826,122 @@ TEST_CASE("the walk's scaled 1/w: float quotients equal the double quotients rou
     CHECK(floors > 1000); // the floor is reached
     CHECK(ones >= 200000); // the largest is exactly 1
 }
+
+TEST_CASE("trimmed row spans are exactly the covered columns of each row", "[raster][fill_rule]") {
+    // row_span narrows the rows of wide triangles with a double estimate of each edge's crossing
+    // settled by exact tests; the span must be every column whose centre the fill rule covers
+    // and nothing else (the SIMD walker takes every column of it as covered)
+    std::mt19937 rng(23);
+    int spans = 0, empty_rows = 0, trimmed_triangles = 0, clipped = 0;
+    for (int trial = 0; trial < 6000; ++trial) {
+        const int bits = trial % 3 == 0 ? 4 : 8;
+        raster_options o = full_view(300, 200);
+        o.subpixel_bits = bits;
+        o.rule = trial % 2 ? edge_rule::top_left : edge_rule::bottom_left;
+        const detail::raster_context ctx = detail::make_context(o, 300, 200);
+        // corners mostly near the target, some far outside it (large edge values), some on
+        // pixel centres and edges (exact ties of the fill rule)
+        const double reach = trial % 5 == 0 ? 200000.0 : 400.0;
+        std::uniform_real_distribution<double> coord(-reach, reach);
+        std::uniform_int_distribution<int> grid(-20, 320);
+        std::int64_t x[3], y[3];
+        for (int i = 0; i < 3; ++i) {
+            if (trial % 4 == 1) {
+                x[i] = std::int64_t(grid(rng)) << bits;
+                y[i] = std::int64_t(grid(rng)) << bits;
+            } else {
+                x[i] = std::int64_t(std::llround((coord(rng) + 150.0) * double(1 << bits)));
+                y[i] = std::int64_t(std::llround((coord(rng) + 100.0) * double(1 << bits)));
+            }
+        }
+        if (trial % 7 == 3) { // a sliver: the third corner near the line through the first two
+            x[2] = (x[0] + x[1]) / 2 + (trial % 3) - 1;
+            y[2] = (y[0] + y[1]) / 2 + (trial % 5) - 2;
+        }
+        detail::fixed_triangle tri{};
+        std::int64_t cross = 0;
+        if (!detail::orient_snapped(ctx, x, y, tri, cross)) continue;
+        detail::window_vertex win[3]{};
+        for (auto& v : win) v.inv_w = 1.0f;
+        const detail::triangle_walk walk = detail::make_triangle_walk(ctx, tri, win);
+        if (!walk.trim) continue;
+        ++trimmed_triangles;
+        clipped += tri.column_begin == 0 || tri.column_end == 300;
+        for (int row = tri.row_begin; row < tri.row_end; ++row) {
+            int first = tri.column_end, last = tri.column_begin - 1;
+            for (int c = tri.column_begin; c < tri.column_end; ++c) {
+                bool covered = true;
+                for (int k = 0; k < 3; ++k) covered = covered && walk.edge_at(k, c, row) - walk.bias[k] >= 0;
+                if (covered) {
+                    first = std::min(first, c);
+                    last = std::max(last, c);
+                }
+            }
+            int begin = -1, end = -1;
+            std::int64_t e[3];
+            const bool any = walk.row_span(tri, row, begin, end, e);
+            if (first > last) {
+                ++empty_rows;
+                if (any) {
+                    INFO("trial " << trial << " row " << row << ": no covered column, span " << begin << ".." << end);
+                    CHECK(begin >= end);
+                }
+                continue;
+            }
+            ++spans;
+            if (!any || begin != first || end != last + 1) {
+                INFO("trial " << trial << " row " << row << ": covered " << first << ".." << last + 1 << ", span "
+                              << begin << ".." << end << " (" << any << ")");
+                CHECK(any);
+                CHECK(begin == first);
+                CHECK(end == last + 1);
+                continue;
+            }
+            for (int k = 0; k < 3; ++k) CHECK(e[k] == walk.edge_at(k, begin, row));
+        }
+    }
+    CHECK(trimmed_triangles > 1500);
+    CHECK(clipped > 100);
+    CHECK(spans > 100000);
+    CHECK(empty_rows > 1000);
+}
+
+TEST_CASE("trim_span keeps exactly the columns an edge admits, at exact crossings too", "[raster][fill_rule]") {
+    // edge values that reach 0 exactly at a column (the double estimate of the crossing is then
+    // often a hair short of it) and values one off either side (with steps near 2^46 and
+    // crossings thousands of columns on, a crossing one below a column can round onto it),
+    // steps of both signs and of 1 to 2^46, ranges anywhere in a row
+    std::mt19937_64 rng(29);
+    std::uniform_int_distribution<std::int64_t> magnitude(1, std::int64_t(1) << 46);
+    std::uniform_int_distribution<int> column(0, 2000), offset(-40, 5000), nudge(-1, 1);
+    int narrowed = 0, rejected = 0;
+    for (int trial = 0; trial < 100000; ++trial) {
+        const std::int64_t step = (trial % 2 ? 1 : -1) * (trial % 3 == 0 ? std::int64_t(1 + trial % 17) : magnitude(rng));
+        const int first = column(rng);
+        // e reaches 0 at column first + zero_at, then nudged off it; the range around it
+        const int zero_at = offset(rng);
+        const int begin0 = trial % 4 == 0 ? first : std::max(first, first + zero_at - column(rng) % 130);
+        const int end0 = begin0 + 1 + column(rng) % 260;
+        const std::int64_t e = -step * zero_at + nudge(rng);
+        int begin = begin0, end = end0;
+        const bool any = detail::trim_span(e, step, 1.0 / double(step), first, begin, end);
+        int lo = end0, hi = begin0 - 1;
+        for (int c = begin0; c < end0; ++c)
+            if (e + step * std::int64_t(c - first) >= 0) lo = std::min(lo, c), hi = std::max(hi, c);
+        if (lo > hi) {
+            ++rejected;
+            if (any) CHECK(begin >= end);
+            continue;
+        }
+        if (!any || begin != lo || end != hi + 1) {
+            INFO("step " << step << " e " << e << " first " << first << " range " << begin0 << ".." << end0 << ": admits "
+                         << lo << ".." << hi + 1 << ", span " << begin << ".." << end << " (" << any << ")");
+            CHECK(any);
+            CHECK(begin == lo);
+            CHECK(end == hi + 1);
+        }
+        narrowed += begin != begin0 || end != end0;
+    }
+    CHECK(narrowed > 30000);
+    CHECK(rejected > 10000);
+}

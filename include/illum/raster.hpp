@@ -412,28 +412,40 @@ inline bool is_front_facing(const raster_context& ctx, T cross) noexcept {
     return ccw == ctx.ccw_is_front;
 }
 
-/// Narrows [begin, end) of one row to a superset of the columns c where the (biased) edge
+/// Narrows [begin, end) (not empty) of one row to exactly the columns c where the biased edge
 /// value e + step (c - first) >= 0, `e` being its value at column `first` (the row's
-/// bounding-box start). Returns false when no column qualifies. Computed in double with a
-/// one-pixel margin on each side; the exact integer test still decides every pixel.
-inline bool trim_span(std::int64_t e, std::int64_t step, int first, int& begin, int& end) noexcept {
+/// bounding-box start) and `inv_step` 1 / step in double. The crossing -e / step is estimated
+/// in double (one multiplication, relative error a few 2^-53: within a column of the exact one
+/// across any row) and settled by exact 64-bit tests of the columns next to it, so the span
+/// holds every column the edge admits and no other. Returns false when no column qualifies.
+inline bool trim_span(std::int64_t e, std::int64_t step, double inv_step, int first, int& begin, int& end) noexcept {
+    const auto admits = [&](int c) { return e + step * std::int64_t(c - first) >= 0; };
     if (step == 0) return e >= 0;
-    const double width = double(end - first);
-    const double crossing = -double(e) / double(step); // columns after `first` where e reaches 0
-    if (step > 0) {
-        if (e >= 0) return begin < end;
-        const double lo = crossing - 1;
-        if (lo >= width) return false;
-        if (lo > 0 && first + int(lo) > begin) begin = first + int(lo);
-    } else {
-        if (e < 0) return false;
-        const double hi = crossing + 2;
-        if (hi < width) {
-            const int limit = first + int(hi > 0 ? hi : 0);
-            if (limit < end) end = limit;
-        }
+    const auto estimate = [&](int lo, int hi) { // the crossing's column, clamped to [lo, hi]
+        const double c = double(first) - double(e) * inv_step;
+        return c <= double(lo) ? lo : (c >= double(hi) ? hi : int(c));
+    };
+    if (step > 0) { // admitted from some column on
+        if (admits(begin)) return true;
+        if (!admits(end - 1)) return false;
+        // the first admitted column, first + ceil(crossing), lies in (begin, end - 1]; the
+        // estimate, first + floor of a crossing computed within a column of the exact one, is
+        // never past it, at most one short
+        int c = estimate(begin + 1, end - 1);
+        while (!admits(c)) ++c;
+        begin = c;
+    } else { // admitted up to some column
+        if (admits(end - 1)) return admits(begin);
+        if (!admits(begin)) return false;
+        // the last admitted column, first + floor(crossing), lies in [begin, end - 1); the
+        // estimate may be one past it (a crossing just short of a column, rounded onto it) or
+        // one short (a crossing exactly at a column, rounded below it)
+        int c = estimate(begin, end - 2);
+        while (!admits(c)) --c;
+        while (admits(c + 1)) ++c;
+        end = c + 1;
     }
-    return begin < end;
+    return true;
 }
 
 /// The per-triangle constants of a walk over a snapped triangle (for_each_fragment and the
@@ -444,6 +456,7 @@ inline bool trim_span(std::int64_t e, std::int64_t step, int first, int& begin, 
 struct triangle_walk {
     std::int64_t step_x[3], step_y[3], bias[3], origin[3];
     std::int64_t column_step[3]; // edge value increment per pixel column: step_x << bits
+    double inv_column_step[3];   // 1 / column_step (trimmed walks only; 0 where the step is 0)
     float area;                  // float(twice_area) > 0
     std::array<float, 3> inv_w;  // 1/w of the corners scaled so the largest is 1
     float z[3];                  // window z of the corners
@@ -455,20 +468,20 @@ struct triangle_walk {
         return origin[k] + step_x[k] * (std::int64_t(column) << bits) + step_y[k] * (std::int64_t(row) << bits);
     }
 
-    /// The columns of image row `row` to test, [begin, end) (the bounding box, narrowed for
-    /// wide triangles), and the edge values at column `begin`; false when no column can be
-    /// covered. Every covered pixel of the row lies in the span.
+    /// The columns of image row `row` to test, [begin, end), and the edge values at column
+    /// `begin`; false when no column can be covered. Every covered pixel of the row lies in the
+    /// span; for wide triangles (`trim`) the span is exactly the row's covered columns.
     bool row_span(const fixed_triangle& tri, int row, int& begin, int& end, std::int64_t (&e)[3]) const noexcept {
         begin = tri.column_begin;
         end = tri.column_end;
         for (int k = 0; k < 3; ++k) e[k] = edge_at(k, begin, row);
         if (trim) {
-            // a conservative span (a superset of the covered columns; the exact test
-            // still decides each pixel), so wide triangles skip most of their bounding box
+            // the columns every edge admits (with its fill-rule bias): the covered ones, so
+            // wide triangles skip the rest of their bounding box
             const int first = tri.column_begin;
-            if (!trim_span(e[0] - bias[0], column_step[0], first, begin, end) ||
-                !trim_span(e[1] - bias[1], column_step[1], first, begin, end) ||
-                !trim_span(e[2] - bias[2], column_step[2], first, begin, end))
+            if (!trim_span(e[0] - bias[0], column_step[0], inv_column_step[0], first, begin, end) ||
+                !trim_span(e[1] - bias[1], column_step[1], inv_column_step[1], first, begin, end) ||
+                !trim_span(e[2] - bias[2], column_step[2], inv_column_step[2], first, begin, end))
                 return false;
             const std::int64_t skipped = begin - tri.column_begin;
             for (int k = 0; k < 3; ++k) e[k] += column_step[k] * skipped;
@@ -516,6 +529,8 @@ inline triangle_walk make_triangle_walk(const raster_context& ctx, const fixed_t
     w.z[1] = w1.z;
     w.z[2] = w2.z;
     w.trim = tri.column_end - tri.column_begin > 16;
+    for (int k = 0; k < 3; ++k)
+        w.inv_column_step[k] = w.trim && w.column_step[k] != 0 ? 1.0 / double(w.column_step[k]) : 0.0;
     return w;
 }
 

@@ -322,17 +322,21 @@ void walk_lanes(const raster_context& ctx, const triangle_walk& walk, const fixe
     const bool overrun_rewritable = ctx.rewritable_overrun >= lanes;
 
     // one group of columns from `column` (n of them inside the row's span), its exact edge
-    // values in lanes `ev`
-    const auto group = [&](int row, int column, int n, const I (&ev)[3]) ILLUM_LAMBDA_INLINE {
+    // values in lanes `ev`; Exact: the span holds only covered columns (a trimmed row_span)
+    const auto group = [&]<bool Exact>(std::bool_constant<Exact>, int row, int column, int n,
+                                       const I (&ev)[3]) ILLUM_LAMBDA_INLINE {
         const bool whole = n == lanes || overrun_rewritable;
-        // exact edge values as floats: float(e) >= bias <=> e >= bias (bias is 0 or 1, both
-        // exact, and the conversion is monotonic)
         B f[3];
         for (int k = 0; k < 3; ++k) f[k] = stdx::static_simd_cast<B>(ev[k]);
-        auto covered = f[0] >= bias[0] && f[1] >= bias[1] && f[2] >= bias[2];
         const auto inside = lane_column < B(float(n)); // columns of the span
-        if (n < lanes) covered = covered && inside;
-        if (stdx::none_of(covered)) return;
+        auto covered = inside;
+        if constexpr (!Exact) {
+            // exact edge values as floats: float(e) >= bias <=> e >= bias (bias is 0 or 1,
+            // both exact, and the conversion is monotonic)
+            covered = f[0] >= bias[0] && f[1] >= bias[1] && f[2] >= bias[2];
+            if (n < lanes) covered = covered && inside;
+            if (stdx::none_of(covered)) return;
+        }
         // lanes not covered get e_i = area (b_i = 1): finite, positive weight sums
         std::array<B, 3> b;
         for (int k = 0; k < 3; ++k) {
@@ -382,8 +386,8 @@ void walk_lanes(const raster_context& ctx, const triangle_walk& walk, const fixe
             row_step[k] = I(std::int32_t(walk.step_y[k] << walk.bits));
         }
         for (int row = tri.row_begin;;) {
-            group(row, tri.column_begin, two ? lanes : width, ev);
-            if (two) group(row, tri.column_begin + lanes, width - lanes, ev2);
+            group(std::false_type{}, row, tri.column_begin, two ? lanes : width, ev);
+            if (two) group(std::false_type{}, row, tri.column_begin + lanes, width - lanes, ev2);
             if (++row == tri.row_end) break;
             for (int k = 0; k < 3; ++k) {
                 ev[k] += row_step[k];
@@ -392,17 +396,24 @@ void walk_lanes(const raster_context& ctx, const triangle_walk& walk, const fixe
         }
         return;
     }
-    for (int row = tri.row_begin; row < tri.row_end; ++row) {
-        int begin, end;
-        std::int64_t e[3];
-        if (!walk.row_span(tri, row, begin, end, e)) continue;
-        for (int column = begin; column < end;
-             column += lanes, e[0] += chunk_step[0], e[1] += chunk_step[1], e[2] += chunk_step[2]) {
-            const I ev[3] = {I(std::int32_t(e[0])) + lane_step[0], I(std::int32_t(e[1])) + lane_step[1],
-                             I(std::int32_t(e[2])) + lane_step[2]};
-            group(row, column, end - column < lanes ? end - column : lanes, ev);
+    const auto rows = [&](auto exact) {
+        for (int row = tri.row_begin; row < tri.row_end; ++row) {
+            int begin, end;
+            std::int64_t e[3];
+            if (!walk.row_span(tri, row, begin, end, e)) continue;
+            for (int column = begin; column < end;
+                 column += lanes, e[0] += chunk_step[0], e[1] += chunk_step[1], e[2] += chunk_step[2]) {
+                const I ev[3] = {I(std::int32_t(e[0])) + lane_step[0], I(std::int32_t(e[1])) + lane_step[1],
+                                 I(std::int32_t(e[2])) + lane_step[2]};
+                group(exact, row, column, end - column < lanes ? end - column : lanes, ev);
+            }
         }
-    }
+    };
+    // trimmed rows are exactly their covered columns: no per-lane edge tests
+    if (walk.trim)
+        rows(std::true_type{});
+    else
+        rows(std::false_type{});
 }
 
 /// The fill of batched_phong_program: raster.hpp's for_each_fragment (the same coverage,
