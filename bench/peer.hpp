@@ -789,7 +789,7 @@ Math make_math(const scene& s) {
 /// (float or double), math policy Math; Blinn-Phong, infinite viewer, perspective-correct,
 /// depth LESS, back faces culled, keep_hdr (HDR kept; the 8-bit image clamps as GL does).
 /// Fragments: scalar_fragments or simd_fragments<> (name suffix `_simd`); Threads 1
-/// (sequential_execution) or more (tiled_execution, 64-pixel tiles; suffix `_t<Threads>`);
+/// (sequential_execution) or more (tiled_execution, its default 96-pixel tiles; suffix `_t<Threads>`);
 /// HalfStorage: the HDR frame is stored as rgb<half> after the draw (suffix `_half`, the
 /// conversion timed as part of the frame).
 template <class Interp, class T, class Math, class Fragments = illum::scalar_fragments, int Threads = 1,
@@ -805,7 +805,7 @@ struct illum_config {
     static constexpr bool simd = !std::is_same_v<Fragments, illum::scalar_fragments>;
     static execution make_execution() {
         if constexpr (Threads == 1) return {};
-        else return illum::tiled_execution{Threads, 64};
+        else return illum::tiled_execution{Threads}; // the default tile
     }
     static std::string name() {
         return std::string(interpolator_name<Interp>) + "_" + (sizeof(T) == 4 ? "float" : "double") + "_" +

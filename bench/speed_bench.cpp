@@ -46,7 +46,7 @@ void frame(benchmark::State& state, peer::tessellation t, peer::light_setup ligh
     using L = decltype(peer::illum_lights<float>(s));
     illum::renderer<C, Interp, illum::blinn_phong, L, illum::keep_hdr, illum::infinite_viewer, Math,
                     illum::perspective_correct, illum::depth_less, illum::tiled_execution, Fragments>
-        r(peer::illum_lights<float>(s), {}, {}, peer::make_math<Math>(s), {}, {}, illum::tiled_execution{threads, 64});
+        r(peer::illum_lights<float>(s), {}, {}, peer::make_math<Math>(s), {}, {}, illum::tiled_execution{threads});
     r.options().view = {0, 0, width, height};
     r.options().cull = illum::cull_mode::back;
     illum::image<Pixel> colour(width, height, Pixel{});

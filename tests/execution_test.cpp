@@ -298,7 +298,7 @@ TEST_CASE("execution policies are checked at the door", "[execution][validation]
     CHECK_NOTHROW(draw(tiled_execution{1, 1}));
     CHECK_NOTHROW(draw(tiled_execution{1024, 65536}));
     CHECK(tiled_execution{}.threads >= 1);
-    CHECK(tiled_execution{}.tile == 64);
+    CHECK(tiled_execution{}.tile == 96);
 }
 
 TEST_CASE("work splitting covers every index exactly once", "[execution]") {
