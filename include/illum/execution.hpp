@@ -67,9 +67,9 @@ struct sequential_execution {
 /// process-wide pool (detail::worker_pool), started by the first draw that needs them and
 /// reused by every later phase and draw; concurrent draws from several threads are allowed
 /// (one at a time uses the pool, the others start threads of their own). The default tile,
-/// 96 pixels, measured 1.01x-1.05x faster than 64 (and as fast as 120) on issue 7's 1080p
-/// spheres on a Zen 3 core (docs/speed.md); 32 ran at 0.84x-0.96x the speed of 64, 256 at
-/// 0.91x-0.99x that of 128.
+/// 96 pixels, ran 0.97x-1.06x (mostly 1.01x-1.05x) as fast as 64 and as fast as 120 on issue
+/// 7's 1080p spheres on a Zen 3 core (docs/speed.md); 32 ran at 0.84x-0.96x the speed of 64,
+/// 256 at 0.91x-0.99x that of 128.
 struct tiled_execution {
     static constexpr bool tiled = true;
     unsigned threads = detail::default_thread_count();
