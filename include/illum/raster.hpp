@@ -435,7 +435,7 @@ inline bool trim_span(std::int64_t e, std::int64_t step, double inv_step, int fi
         while (!admits(c)) ++c;
         begin = c;
     } else { // admitted up to some column
-        if (admits(end - 1)) return admits(begin);
+        if (admits(end - 1)) return true; // and so does every column before it
         if (!admits(begin)) return false;
         // the last admitted column, first + floor(crossing), lies in [begin, end - 1); the
         // estimate may be one past it (a crossing just short of a column, rounded onto it) or

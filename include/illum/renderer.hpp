@@ -232,6 +232,19 @@ private:
             vertices[i].position = glm::vec4(t.clip[0], t.clip[1], t.clip[2], t.clip[3]);
             return t.normal;
         };
+        // f(first, count) for each run of `lanes` consecutive vertices (the last one shorter),
+        // on the execution's threads when tiled
+        const auto each_run = [&](std::size_t lanes, const auto& f) {
+            const std::size_t runs = (n + lanes - 1) / lanes;
+            const auto one = [&](std::size_t k) {
+                const std::size_t first = k * lanes;
+                f(first, n - first < lanes ? n - first : lanes);
+            };
+            if constexpr (Exec::tiled)
+                detail::parallel_for(execution_.thread_count(), runs, one);
+            else
+                for (std::size_t k = 0; k < runs; ++k) one(k);
+        };
         // tiled with batched vertex lighting: vertices are transformed below and lit by
         // late_lighting once the triangles are binned (draw_tiled's late-vertex hook), only the
         // batches holding a corner of a binned triangle: culled and off-screen triangles'
@@ -241,9 +254,7 @@ private:
             if constexpr (lights_late) {
                 return [&](std::span<const std::uint8_t> used) {
                     using lighting = typename Fragments::vertex_lighting;
-                    constexpr std::size_t L = lighting::lanes;
-                    detail::parallel_for(execution_.thread_count(), (n + L - 1) / L, [&](std::size_t k) {
-                        const std::size_t first = k * L, count = n - first < L ? n - first : L;
+                    each_run(lighting::lanes, [&](std::size_t first, std::size_t count) {
                         bool any = false;
                         for (std::size_t i = 0; i < count; ++i) any = any || used[first + i] != 0;
                         if (!any) return;
@@ -258,9 +269,7 @@ private:
         }();
         if constexpr (lights_late) {
             using lighting = typename Fragments::vertex_lighting;
-            constexpr std::size_t L = lighting::lanes;
-            detail::parallel_for(execution_.thread_count(), (n + L - 1) / L, [&](std::size_t k) {
-                const std::size_t first = k * L, count = n - first < L ? n - first : L;
+            each_run(lighting::lanes, [&](std::size_t first, std::size_t count) {
                 lighting::transform_only(xf, &m.positions[first], count,
                                          [&](std::size_t i, const glm::vec3& eye, const glm::vec4& clip) {
                                              if constexpr (uses_face_normal_v<Interp>) eye_positions[first + i] = eye;
@@ -270,9 +279,7 @@ private:
         } else if constexpr (detail::batches_vertex_lighting<Fragments, Interp, shader_type>) {
             // sequential: transformed and lit vertices, a batch of L per shader call
             using lighting = typename Fragments::vertex_lighting;
-            constexpr std::size_t L = lighting::lanes;
-            const auto batch_stage = [&](std::size_t k) {
-                const std::size_t first = k * L, count = n - first < L ? n - first : L;
+            each_run(lighting::lanes, [&](std::size_t first, std::size_t count) {
                 const auto store = [&](std::size_t i, const glm::vec3& eye, const glm::vec4& clip, const C& colour) {
                     eye_positions[first + i] = eye;
                     vertices[first + i].position = clip;
@@ -280,17 +287,12 @@ private:
                 };
                 lighting::transform_and_light(shader, xf, &m.positions[first],
                                               has_normals ? &m.normals[first] : nullptr, count, store);
-            };
-            for (std::size_t k = 0, batches = (n + L - 1) / L; k < batches; ++k) batch_stage(k);
+            });
         } else {
-            const auto vertex_stage = [&](std::size_t i) {
+            each_run(1, [&](std::size_t i, std::size_t) {
                 const glm::vec3 normal = transform(i);
                 vertices[i].varying = interpolator_.vertex(shader, eye_vertex{eye_positions[i], normal});
-            };
-            if constexpr (Exec::tiled)
-                detail::parallel_for(execution_.thread_count(), n, vertex_stage);
-            else
-                for (std::size_t i = 0; i < n; ++i) vertex_stage(i);
+            });
         }
 
         const detail::raster_context ctx =
