@@ -2,6 +2,7 @@
 // errors, and the 8-bit RGBA conversion.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -98,6 +99,17 @@ TEST_CASE("image pixels start on a 64-byte boundary (cache line), copies too", "
             const image<rgb_f> copy = a;
             CHECK(reinterpret_cast<std::uintptr_t>(copy.data()) % 64 == 0);
         }
+}
+
+TEST_CASE("encode_rgba8 saturates, rounds to nearest and maps NaN to 0, as to_unorm8", "[image][rgba8]") {
+    CHECK(encode_rgba8(rgb_f{{0.0f, 1.0f, 0.5f}}) == rgba8{0, 255, 128, 255});
+    CHECK(encode_rgba8(rgb_f{{std::nanf(""), -2.0f, 7.0f}}) == rgba8{0, 0, 255, 255});
+    CHECK(encode_rgba8(rgb_f{{1.51f / 255.0f, 1.49f / 255.0f, 254.6f / 255.0f}}) == rgba8{2, 1, 255, 255});
+    CHECK(encode_rgba8(rgba_f{{0.2f, 0.4f, 0.6f, 0.8f}}) == rgba8{51, 102, 153, 204});
+    CHECK(encode_rgba8(gray_f{{0.2f}}) == rgba8{51, 51, 51, 255});
+    CHECK(encode_rgba8(basic_color<float, 2, alpha_channel::last>{{0.2f, 0.6f}}) == rgba8{51, 51, 51, 153});
+    CHECK(encode_rgba8(spectrum<float, 8>::gray_level(1.0f)) == rgba8{255, 255, 255, 255});
+    CHECK(encode_rgba8(rgb<double>{{0.2, 0.4, 0.6}}) == rgba8{51, 102, 153, 255});
 }
 
 TEST_CASE("to_rgba8: round to nearest, saturate; gray replicated, RGB opaque, spectra take 3 bands", "[image][rgba8]") {

@@ -265,3 +265,152 @@ TEST_CASE("SIMD batches of an odd lane count (5) equal the scalar path: Phong, G
                         render<flat_shading<>, five>(lights, m, false, cull_mode::back)));
     }
 }
+
+// ---------------------------------------------------------------- rgba8 tile stores
+// A clearing draw into rgba8 pixels draws each tile encoded (as_pixel): Gouraud and flat
+// lanes encode in lanes (encode_rgba8_lanes) and store by store_rgba8_lanes, Phong's queue
+// encodes a shading batch in lanes. Both must give encode_rgba8's bytes exactly.
+
+namespace {
+/// Channel values where to_unorm8 turns: NaN, infinities, signed zeros, the rounding
+/// thresholds k/255 +- half a step and +- one ulp around them, 1 and above.
+std::vector<float> unorm8_edges() {
+    std::vector<float> v = {std::nanf(""), -std::nanf(""), std::numeric_limits<float>::infinity(),
+                            -std::numeric_limits<float>::infinity(), 0.0f, -0.0f, 1e-30f, -1e-30f,
+                            1.0f, std::nextafter(1.0f, 0.0f), std::nextafter(1.0f, 2.0f), 2.5f, -3.0f,
+                            std::numeric_limits<float>::max(), std::numeric_limits<float>::denorm_min()};
+    for (int k = 0; k < 256; ++k) {
+        const float t = (float(k) + 0.5f) / 255.0f;
+        v.insert(v.end(), {t, std::nextafter(t, 0.0f), std::nextafter(t, 1.0f), float(k) / 255.0f});
+    }
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> any(-0.25f, 1.25f);
+    for (int i = 0; i < 64 || v.size() % 64 != 0; ++i) v.push_back(any(rng));
+    return v;
+}
+
+/// encode_rgba8_lanes of colours of type Col (channels from `edges`, rotated per channel so
+/// every pairing occurs) against encode_rgba8, lane by lane.
+template <class Col>
+void check_lane_encoding(const std::vector<float>& edges) {
+    constexpr std::size_t n = Col::channels, lanes = batch_f::size();
+    const std::size_t count = edges.size();
+    int wrong = 0;
+    for (std::size_t first = 0; first < count; first += lanes) {
+        batch_f c[n];
+        Col colour[lanes];
+        for (std::size_t ch = 0; ch < n; ++ch)
+            for (std::size_t i = 0; i < lanes; ++i) colour[i][ch] = edges[(first + i + 7 * ch) % count];
+        for (std::size_t ch = 0; ch < n; ++ch) c[ch] = batch_f([&](auto i) { return colour[i][ch]; });
+        const auto words = detail::encode_rgba8_lanes(c);
+        for (std::size_t i = 0; i < lanes; ++i) {
+            rgba8 got;
+            const std::int32_t w = words[i];
+            std::memcpy(&got, &w, sizeof got);
+            wrong += !(got == encode_rgba8(colour[i]));
+        }
+    }
+    CHECK(wrong == 0);
+}
+} // namespace
+
+TEST_CASE("rgba8 lanes encode exactly as encode_rgba8: every rounding edge, NaN and infinities", "[simd_raster][rgba8]") {
+    const std::vector<float> edges = unorm8_edges();
+    check_lane_encoding<rgb_f>(edges);
+    check_lane_encoding<gray_f>(edges);                       // replicated
+    check_lane_encoding<basic_color<float, 2>>(edges);        // two bands, no alpha: the first replicated
+    check_lane_encoding<basic_color<float, 5>>(edges);        // spectra: the first three bands
+    STATIC_REQUIRE_FALSE(detail::rgba8_lanes_apply<rgba_f, keep_hdr, batch_f>); // alpha: per pixel
+    STATIC_REQUIRE_FALSE(detail::rgba8_lanes_apply<rgb_d, keep_hdr, batch_f>);
+    STATIC_REQUIRE(detail::rgba8_lanes_apply<rgb_f, clamp_overflow, batch_f>);
+}
+
+TEST_CASE("the rgba8 lane store writes exactly the passing lanes", "[simd_raster][rgba8]") {
+    const auto words = stdx::rebind_simd_t<std::int32_t, batch_f>([](auto i) { return std::int32_t(0x01020300 + int(i)); });
+    for (const bool whole : {false, true})
+        for (const unsigned keep : {0xffffu, 0x0001u, 0x8000u, 0x0080u, 0x00ffu, 0xa5c3u, 0x7ffeu, 0x0000u}) {
+            INFO("keep " << keep << " whole " << whole);
+            rgba8 pixels[18];
+            for (std::size_t i = 0; i < 18; ++i) pixels[i] = rgba8{std::uint8_t(200 + i), 7, 8, 9};
+            batch_f::mask_type pass(false);
+            for (std::size_t i = 0; i < batch_f::size(); ++i) pass[i] = (keep >> i) & 1u;
+            detail::store_rgba8_lanes<batch_f>(&pixels[1], words, pass, whole);
+            CHECK(pixels[0] == (rgba8{200, 7, 8, 9})); // neighbours untouched
+            CHECK(pixels[17] == (rgba8{217, 7, 8, 9}));
+            for (std::size_t i = 0; i < 16; ++i) {
+                const bool written = i < batch_f::size() && ((keep >> i) & 1u);
+                const rgba8 expected = written ? rgba8{std::uint8_t(i), 3, 2, 1} : rgba8{std::uint8_t(201 + i), 7, 8, 9};
+                CHECK(pixels[1 + i] == expected);
+            }
+        }
+}
+
+namespace {
+constexpr int rgba8_width = 97, rgba8_height = 61;
+
+/// A clearing draw of a bright scene (channels above 1; the clear colour has channels below 0
+/// and above 1) by renderer r into `target`.
+template <class R, class P>
+void draw_bright(const R& r, const render_target<P>& target, const mesh& m) {
+    const glm::mat4 model_view = glm::translate(glm::mat4(1), glm::vec3(0.1f, -0.05f, -3.0f));
+    const glm::mat4 projection =
+        glm::perspective(glm::radians(50.0f), float(rgba8_width) / float(rgba8_height), 0.5f, 10.0f);
+    const material<C> mat(C::gray_level(0.5f), C{{1.6f, 0.9f, 0.3f}}, C::gray_level(1.5f), 12.0f);
+    r.draw(target, m, mat, model_view, projection, clear_values<C>{C{{0.25f, -0.5f, 1.75f}}, 1.0f});
+}
+
+template <class Interp, class F, class O, class Exec>
+auto bright_renderer(O overflow, Exec exec) {
+    renderer<C, Interp, blinn_phong, all_lights, O, infinite_viewer, exact_math, perspective_correct, depth_less,
+             Exec, F>
+        r(every_light_kind(), {}, {}, {}, overflow, {}, exec);
+    r.options().view = {0, 0, rgba8_width, rgba8_height};
+    r.options().cull = cull_mode::back;
+    return r;
+}
+
+/// draw_bright tiled into rgba8 pixels with fragments F against encode_rgba8 of the same draw
+/// with scalar fragments, sequential, into rgb_f (and the same depths), over stale targets.
+template <class Interp, class F, class O>
+void compare_rgba8(O overflow) {
+    const std::vector<mesh> meshes = {uv_sphere(1.f, 14, 22), triangle_soup(9, 70)};
+    for (std::size_t mi = 0; mi < meshes.size(); ++mi) {
+        frame reference{image<C>(rgba8_width, rgba8_height, C::gray_level(-7.0f)),
+                        image<float>(rgba8_width, rgba8_height, 0.125f)};
+        draw_bright(bright_renderer<Interp, scalar_fragments>(overflow, sequential_execution{}),
+                    render_target<C>{reference.colour.view(), reference.depth.view()}, meshes[mi]);
+        // the encoding saturates: shaded channels above 1 (HDR), clear channels below 0 and above 1
+        int above = 0, shaded = 0;
+        reference.colour.view().for_each([&](const C& c) {
+            above += c[0] > 1.0f;
+            shaded += !(c == C{{0.25f, -0.5f, 1.75f}});
+        });
+        REQUIRE(shaded > 500);
+        if constexpr (std::is_same_v<O, keep_hdr>) CHECK(above > 50);
+        for (const tiled_execution exec : {tiled_execution{1, 16}, tiled_execution{2, 13}, tiled_execution{2, 96}}) {
+            INFO("mesh " << mi << " threads " << exec.thread_count() << " tile " << exec.tile_size());
+            image<rgba8> colour(rgba8_width, rgba8_height, rgba8{1, 2, 3, 4});
+            image<float> depth(rgba8_width, rgba8_height, 0.125f);
+            draw_bright(bright_renderer<Interp, F>(overflow, exec), render_target<rgba8>{colour.view(), depth.view()},
+                        meshes[mi]);
+            int wrong = 0;
+            for (int y = 0; y < rgba8_height; ++y)
+                for (int x = 0; x < rgba8_width; ++x) wrong += !(colour(x, y) == encode_rgba8(reference.colour(x, y)));
+            CHECK(wrong == 0);
+            CHECK(std::memcmp(depth.data(), reference.depth.data(), sizeof(float) * rgba8_width * rgba8_height) == 0);
+        }
+    }
+}
+} // namespace
+
+TEST_CASE("clearing draws into rgba8 pixels encode in the tile store exactly as encode_rgba8", "[simd_raster][rgba8]") {
+    // colour lanes (Gouraud, provoking-vertex flat), per-lane fragments (face-normal flat), the
+    // Phong queue one batch and two batches a call; HDR and clamped colours
+    compare_rgba8<gouraud_shading, simd_fragments<>>(keep_hdr{});
+    compare_rgba8<gouraud_shading, simd_fragments<>>(clamp_overflow{0.6f});
+    compare_rgba8<flat_shading<>, simd_fragments<>>(keep_hdr{});
+    compare_rgba8<flat_shading<flat_normal::face_normal>, simd_fragments<>>(clamp_overflow{0.6f});
+    compare_rgba8<phong_shading, simd_fragments<>>(keep_hdr{});
+    compare_rgba8<phong_shading, simd_fragments<batch_f, 2>>(clamp_overflow{0.6f});
+    compare_rgba8<gouraud_shading, scalar_fragments>(keep_hdr{});
+}

@@ -1,8 +1,6 @@
 # Execution policies (threads over tiles) and SIMD fragment batches: both compared with the
 # sequential scalar reference.
 illum_add_test(execution_test FRAMES)
-# Tile write-back into 8-bit RGBA: the SSE2 / SSSE3 steps against encode_rgba8 (both ISAs with GCC).
-illum_add_simd_identity_test(rgba8_rows_test)
 
 # SIMD fragments against the scalar reference: with GCC at -march=native (16 lanes with AVX-512,
 # 8 with AVX2; simd_raster_native_test), with clang at the default ISA (4 lanes with SSE2,

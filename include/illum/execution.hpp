@@ -17,7 +17,6 @@
 #include <emmintrin.h>
 #endif
 
-#include "detail/rgba8_rows.hpp"
 #include "detail/worker_pool.hpp"
 #include "error.hpp"
 #include "interpolate.hpp"
@@ -260,8 +259,10 @@ inline constexpr std::size_t max_tile_store_bytes = std::size_t(8) << 20;
 /// touched, so it stays in the core's cache. `overrun` pixels of padding follow the array, so
 /// a batched walk may read and write back whole batches that start in a tile's span and end
 /// past it (raster_context::rewritable_overrun): into the tile's next row, pixels of no
-/// current tile, or the padding, all of them this worker's alone.
-template <Colour C>
+/// current tile, or the padding, all of them this worker's alone. Its pixels are those of the
+/// target (P): the colour type C, or rgba8 for an rgba8 target, whose tiles are then drawn
+/// encoded (as_pixel, raster.hpp) and streamed as they are.
+template <Colour C, TargetPixel P = C>
 class tile_store {
 public:
     static constexpr int overrun = 64;
@@ -272,18 +273,18 @@ public:
     }
     /// Whether a store for `grid` stays within max_tile_store_bytes.
     static bool fits(const tile_grid& grid, bool depth) noexcept {
-        const std::size_t per_pixel = sizeof(C) + (depth ? sizeof(float) : 0);
+        const std::size_t per_pixel = sizeof(P) + (depth ? sizeof(float) : 0);
         return pixels_for(grid) + std::size_t(overrun) <= max_tile_store_bytes / per_pixel;
     }
 
     tile_store(const tile_grid& grid, bool depth)
         : size_(grid.size), rows_(int((pixels_for(grid) + std::size_t(grid.size) - 1) / std::size_t(grid.size))),
-          colour_(new C[allocated()]), depth_(depth ? new float[allocated()] : nullptr) {}
+          colour_(new P[allocated()]), depth_(depth ? new float[allocated()] : nullptr) {}
 
     /// The buffers as a render target (see the layout above; only the current tile's pixels
     /// hold values).
-    render_target<C> target() const noexcept {
-        render_target<C> t{image_view<C>(colour_.get(), size_, rows_, size_), {}};
+    render_target<P> target() const noexcept {
+        render_target<P> t{image_view<P>(colour_.get(), size_, rows_, size_), {}};
         if (depth_) t.depth = image_view<float>(depth_.get(), size_, rows_, size_);
         return t;
     }
@@ -293,20 +294,15 @@ public:
     /// value: within the array and its padding, as index(x1, y1 - 1) <= pixels_for(grid)).
     void clear(const clear_values<C>& values, int x0, int x1, int y0, int y1) const noexcept {
         const std::size_t first = index(x0, y0), count = index(x1, y1 - 1) + std::size_t(overrun) - first;
-        fill_run(colour_.get() + first, count, values.colour);
+        fill_run(colour_.get() + first, count, as_pixel<P>(values.colour));
         if (depth_) fill_run(depth_.get() + first, count, values.depth);
     }
 
-    /// Copies tile [x0, x1) x [y0, y1) to the same pixels of `destination` (stream_copy), its
-    /// colours quantised by encode_rgba8 when the destination holds rgba8 pixels.
-    template <TargetPixel P>
+    /// Copies tile [x0, x1) x [y0, y1) to the same pixels of `destination` (stream_copy).
     void write_back(const render_target<P>& destination, int x0, int x1, int y0, int y1) const noexcept {
         const std::size_t n = std::size_t(x1 - x0);
         for (int y = y0; y < y1; ++y) {
-            if constexpr (std::is_same_v<P, C>)
-                stream_copy(destination.colour.row(y) + x0, colour_.get() + index(x0, y), n * sizeof(C));
-            else
-                stream_encode_rgba8(destination.colour.row(y) + x0, colour_.get() + index(x0, y), n);
+            stream_copy(destination.colour.row(y) + x0, colour_.get() + index(x0, y), n * sizeof(P));
             if (depth_) stream_copy(destination.depth.row(y) + x0, depth_.get() + index(x0, y), n * sizeof(float));
         }
     }
@@ -315,7 +311,7 @@ private:
     std::size_t index(int x, int y) const noexcept { return std::size_t(y) * std::size_t(size_) + std::size_t(x); }
     std::size_t allocated() const noexcept { return std::size_t(rows_) * std::size_t(size_) + std::size_t(overrun); }
     int size_, rows_;
-    std::unique_ptr<C[]> colour_;
+    std::unique_ptr<P[]> colour_;
     std::unique_ptr<float[]> depth_;
 };
 
@@ -340,10 +336,11 @@ void clear_outside_scissor(unsigned threads, const render_target<P>& target, con
     });
 }
 
-/// Calls program.finish(overflow) when the program has one (queued fragments), else nothing.
-template <class Program, class Overflow>
+/// Calls program.finish<Pixel>(overflow) when the program has one (queued fragments, filled
+/// into pixels of type Pixel), else nothing.
+template <class Pixel, class Program, class Overflow>
 void finish_program(const Program& program, const Overflow& overflow) noexcept {
-    if constexpr (requires { program.finish(overflow); }) program.finish(overflow);
+    if constexpr (requires { program.template finish<Pixel>(overflow); }) program.template finish<Pixel>(overflow);
 }
 
 /// draw_tiled's hook for vertex work deferred until the triangles are binned: none.
@@ -452,15 +449,12 @@ void draw_tiled(unsigned threads, int tile, const Program& program, const Prepar
     std::atomic<std::size_t> next{0};
     const unsigned workers = unsigned(std::min<std::size_t>(threads, tiles));
     // an rgba8 target is drawn in tile stores however large (its colours exist only there)
-    const bool stored = clear && (encoded || tile_store<C>::fits(grid, !target.depth.empty()));
+    const bool stored = clear && (encoded || tile_store<C, P>::fits(grid, !target.depth.empty()));
     run_workers(workers, [&](unsigned) {
         Program local = program;
-        const std::unique_ptr<tile_store<C>> store(stored ? new tile_store<C>(grid, !target.depth.empty()) : nullptr);
-        render_target<C> drawn;
-        if constexpr (encoded)
-            drawn = store->target();
-        else
-            drawn = store ? store->target() : target;
+        const std::unique_ptr<tile_store<C, P>> store(stored ? new tile_store<C, P>(grid, !target.depth.empty())
+                                                             : nullptr);
+        const render_target<P> drawn = store ? store->target() : target;
         // a tile without triangles in a clearing draw with stores: its rows are streamed from
         // one row of (encoded) clear values, never cleared in the store nor read back
         std::unique_ptr<P[]> clear_row;
@@ -485,7 +479,7 @@ void draw_tiled(unsigned threads, int tile, const Program& program, const Prepar
             scissored.column_end = std::min(scissored.column_begin + grid.size, grid.x1);
             scissored.row_begin = grid.y0 + ty * grid.size;
             scissored.row_end = std::min(scissored.row_begin + grid.size, grid.y1);
-            if (store) scissored.rewritable_overrun = tile_store<C>::overrun;
+            if (store) scissored.rewritable_overrun = tile_store<C, P>::overrun;
             const int x0 = scissored.column_begin, x1 = scissored.column_end;
             const int y0 = scissored.row_begin, y1 = scissored.row_end;
             if (store && empty) {
@@ -511,11 +505,11 @@ void draw_tiled(unsigned threads, int tile, const Program& program, const Prepar
                                                          corners, provoking_slot, drawn, overflow);
             }
             if (store) { // queued fragments point into the store: shade them before it moves on
-                finish_program(local, overflow);
+                finish_program<P>(local, overflow);
                 store->write_back(target, x0, x1, y0, y1);
             }
         }
-        finish_program(local, overflow);
+        finish_program<P>(local, overflow);
         stream_fence(); // the write-backs before the join that publishes them
     });
 }

@@ -576,26 +576,38 @@ void for_each_fragment(const raster_context& ctx, const fixed_triangle& tri, con
     }
 }
 
-/// Fills one snapped triangle, shading each fragment as it is found.
-template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Overflow>
+/// A shaded colour as a target pixel of type P holds it: the colour itself, or encode_rgba8 of
+/// it in an rgba8 pixel (a clearing draw's tile store for an rgba8 target, execution.hpp: the
+/// same bytes as quantising the finished float tile, since every pixel write replaces the
+/// pixel and nothing reads colours back).
+template <class P, Colour C>
+constexpr P as_pixel(const C& c) noexcept {
+    if constexpr (std::is_same_v<P, C>)
+        return c;
+    else
+        return encode_rgba8(c);
+}
+
+/// Fills one snapped triangle, shading each fragment as it is found. The target's pixels are
+/// the program's colour type, or rgba8 (as_pixel).
+template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Overflow, class Pixel>
 void fill_triangle(const Program& program, const typename Program::triangle_state& state, const raster_context& ctx,
                    const fixed_triangle& tri, const window_vertex* win, const typename Program::varying* const* vars,
-                   const render_target<typename Program::colour_type>& target, const Overflow& overflow) {
+                   const render_target<Pixel>& target, const Overflow& overflow) {
     using V = typename Program::varying;
-    for_each_fragment<Depth, Interp, HasDepth>(ctx, tri, win, vars, target,
-                                               [&](typename Program::colour_type* pixel, const V& varying) {
-                                                   *pixel = overflow.map(program.fragment(state, varying));
-                                               });
+    for_each_fragment<Depth, Interp, HasDepth>(ctx, tri, win, vars, target, [&](Pixel* pixel, const V& varying) {
+        *pixel = as_pixel<Pixel>(overflow.map(program.fragment(state, varying)));
+    });
 }
 
 /// Fills one snapped triangle with the program's own fill when it provides one (a type
 /// `Program::batched_fill` with `fill<Depth, Interp, HasDepth>(...)` taking fill_triangle's
 /// arguments, e.g. the SIMD fragment batches of simd_raster.hpp), else with fill_triangle.
-template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Overflow>
+template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Overflow, class Pixel>
 void fill_with_program(const Program& program, const typename Program::triangle_state& state,
                        const raster_context& ctx, const fixed_triangle& tri, const window_vertex* win,
-                       const typename Program::varying* const* vars,
-                       const render_target<typename Program::colour_type>& target, const Overflow& overflow) {
+                       const typename Program::varying* const* vars, const render_target<Pixel>& target,
+                       const Overflow& overflow) {
     if constexpr (requires { typename Program::batched_fill; })
         Program::batched_fill::template fill<Depth, Interp, HasDepth>(program, state, ctx, tri, win, vars, target,
                                                                       overflow);
@@ -678,13 +690,13 @@ inline triangle_path classify_prepared(const raster_context& ctx, const prepared
 
 /// The whole pipeline for one triangle whose corners' prepare_vertex results are given (the
 /// tiled driver computes them once per vertex): reject, clip if needed, snap, cull, setup
-/// once, fill each piece.
-template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Overflow>
+/// once, fill each piece. The target's pixels are the program's colour type, or rgba8 (a
+/// tile store of a clearing draw into rgba8 pixels: fill_triangle's as_pixel).
+template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Overflow, class Pixel>
 void raster_prepared(const Program& program, const raster_context& ctx,
                      const clip_vertex<typename Program::varying>& a, const clip_vertex<typename Program::varying>& b,
                      const clip_vertex<typename Program::varying>& c, const prepared_vertex* const prepared[3],
-                     int provoking_slot, const render_target<typename Program::colour_type>& target,
-                     const Overflow& overflow) {
+                     int provoking_slot, const render_target<Pixel>& target, const Overflow& overflow) {
     direct_triangle direct;
     const triangle_path path = classify_prepared(ctx, prepared, direct);
     using V = typename Program::varying;

@@ -328,7 +328,7 @@ private:
                                                                              vertices[i2], provoking_slot_v<Interp>,
                                                                              target, overflow_);
                 }
-                detail::finish_program(program, overflow_);
+                detail::finish_program<P>(program, overflow_);
             }
         };
         if (target.depth.empty())

@@ -39,6 +39,99 @@ struct shading_lanes<batch_pair<B>> {
     }
 };
 
+/// Whether colours of type C mapped by Overflow can be encoded to rgba8 in lanes of B
+/// (encode_rgba8_lanes): float colours without an alpha channel, and a policy with map_lit
+/// (map's rule for each lit channel, overflow.hpp), so map + encode_rgba8 of a pixel is
+/// map_lit and to_unorm8 of its channels.
+template <class C, class Overflow, class B>
+inline constexpr bool rgba8_lanes_apply =
+    std::is_same_v<typename C::value_type, float> && std::is_same_v<element_t<B>, float> &&
+    C::lit_channels == C::channels && requires(const Overflow& o, const B& v) {
+        { o.map_lit(v) } -> std::same_as<B>;
+    };
+
+/// to_unorm8 in lanes, as 32-bit integers: v <= 0 and NaN -> 0, v >= 1 -> 255, else
+/// v * 255 + 0.5 truncated (the same comparisons and IEEE operations as the scalar). With
+/// AVX2 and 8 native lanes by max and min (A/B: Gouraud 20k into rgba8 1.02x faster than
+/// compares and blends): max(v, 0) is v > 0 ? v : 0, NaN -> 0; min(u, 1) is u < 1 ? u : 1.
+template <class B>
+ILLUM_ALWAYS_INLINE auto unorm8_of_lanes(B v) noexcept {
+    namespace stdx = std::experimental;
+    using I = stdx::rebind_simd_t<std::int32_t, B>;
+#if defined(__AVX2__)
+    if constexpr (B::size() == 8 && requires {
+                      static_cast<__m256>(v);
+                      I(__m256i{});
+                  }) {
+        const __m256 unit =
+            _mm256_min_ps(_mm256_max_ps(static_cast<__m256>(v), _mm256_setzero_ps()), _mm256_set1_ps(1.0f));
+        return I(_mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(unit, _mm256_set1_ps(255.0f)), _mm256_set1_ps(0.5f))));
+    }
+#endif
+    where(!(v > B(0.0f)), v) = B(0.0f);
+    where(!(v < B(1.0f)), v) = B(1.0f);
+    return stdx::static_simd_cast<I>(v * B(255.0f) + B(0.5f));
+}
+
+/// encode_rgba8 of a colour without alpha whose channels are given in lanes, each lane's four
+/// bytes as one 32-bit integer in memory order (r in the low byte): r, g, b from channels 0,
+/// 1, 2 (fewer than three channels: channel 0 replicated), alpha 255.
+template <class B, std::size_t N>
+ILLUM_ALWAYS_INLINE auto encode_rgba8_lanes(const B (&c)[N]) noexcept {
+    using I = std::experimental::rebind_simd_t<std::int32_t, B>;
+    static_assert(std::endian::native == std::endian::little, "rgba8 lanes assume little-endian words");
+    const I r = unorm8_of_lanes(c[0]);
+    if constexpr (N < 3) {
+        return I(r | (r << 8) | (r << 16) | I(std::int32_t(0xff000000u)));
+    } else {
+        const I g = unorm8_of_lanes(c[1]), b = unorm8_of_lanes(c[2]);
+        return I(r | (g << 8) | (b << 16) | I(std::int32_t(0xff000000u)));
+    }
+}
+
+/// Stores the lanes of `pass` of rgba8 words (encode_rgba8_lanes) to pixel + i. With AVX-512
+/// and 16 native lanes: one store under the pass mask. With AVX2 and 8: when `whole` (all 8
+/// pixels may be read and written back) one load, a blend by the pass mask and one store
+/// (vector loads and stores of __m256i, which may alias the pixels). Otherwise lane by lane.
+template <class B, class I>
+ILLUM_ALWAYS_INLINE void store_rgba8_lanes(rgba8* pixel, const I& word, const typename B::mask_type& pass,
+                                           bool whole) noexcept {
+    namespace stdx = std::experimental;
+    constexpr std::size_t lanes = B::size();
+    static_assert(sizeof(rgba8) == sizeof(std::int32_t));
+#if defined(__AVX512F__)
+    if constexpr (lanes == 16 && requires(const typename B::mask_type& m) {
+                      static_cast<__m512i>(word);
+                      static_cast<__mmask16>(stdx::__data(m));
+                  }) {
+        (void)whole; // masked stores are fast where AVX-512 is
+        _mm512_mask_storeu_epi32(pixel, static_cast<__mmask16>(stdx::__data(pass)), static_cast<__m512i>(word));
+        return;
+    }
+#endif
+#if defined(__AVX2__)
+    if constexpr (lanes == 8 && requires(const B& v) {
+                      static_cast<__m256>(v);
+                      static_cast<__m256i>(word);
+                  }) {
+        if (whole) {
+            B passing(0.0f);
+            where(pass, passing) = B(-1.0f); // blendv's selector: sign bits
+            __m256i* at = reinterpret_cast<__m256i*>(pixel);
+            const __m256 stored = _mm256_castsi256_ps(_mm256_loadu_si256(at));
+            _mm256_storeu_si256(at, _mm256_castps_si256(_mm256_blendv_ps(
+                                        stored, _mm256_castsi256_ps(static_cast<__m256i>(word)), static_cast<__m256>(passing))));
+            return;
+        }
+    }
+#endif
+    (void)whole;
+    std::int32_t value[lanes];
+    word.copy_to(value, stdx::element_aligned);
+    for (std::size_t i = 0; i < lanes; ++i)
+        if (pass[i]) std::memcpy(pixel + i, &value[i], sizeof(rgba8));
+}
+
 /// Covered, depth-passed fragments waiting to be shaded together: their interpolated Phong
 /// varyings (eye-space position and unnormalised normal), one aligned array per component
 /// (structure of arrays: a batch loads each with one vector load), and where their colours
@@ -46,7 +139,9 @@ struct shading_lanes<batch_pair<B>> {
 /// batch_pair of B, two interleaved chains); room for one shading batch and one walk batch
 /// more, so a SIMD span appends its lanes without a check per lane.
 /// Stored colours land in push order, so a pixel written twice keeps the later fragment's
-/// colour, exactly as with immediate stores.
+/// colour, exactly as with immediate stores. Destinations are pixels of one type Pixel from
+/// the first push to the shade_batch or flush that stores them: the colour type, or rgba8
+/// (as_pixel; a tile store for an rgba8 target), given to both as their template argument.
 template <class Shader, class B, class SB = B>
 struct phong_fragment_queue {
     using batch = B;
@@ -62,11 +157,12 @@ struct phong_fragment_queue {
     static constexpr std::size_t components = 6;
 
     alignas(alignment) float component[components][capacity];
-    colour_type* destination[capacity];
+    void* destination[capacity]; // Pixel* (see above)
     std::size_t count = 0;
 
     /// Appends one fragment (count < capacity).
-    void push(colour_type* pixel, const varying& v) noexcept {
+    template <class Pixel>
+    void push(Pixel* pixel, const varying& v) noexcept {
         component[0][count] = v.position.x;
         component[1][count] = v.position.y;
         component[2][count] = v.position.z;
@@ -80,8 +176,8 @@ struct phong_fragment_queue {
     /// Appends lanes i in [first, last] with keep[i] of the per-component arrays
     /// value[k][i], destination pixel + i, in lane order (count + last - first < capacity).
     /// Each lane is written at `count` and kept by advancing count: no branch per lane.
-    template <std::size_t N>
-    void append(colour_type* pixel, const float (&value)[components][N], const bool* keep, std::size_t first,
+    template <class Pixel, std::size_t N>
+    void append(Pixel* pixel, const float (&value)[components][N], const bool* keep, std::size_t first,
                 std::size_t last) noexcept {
         std::size_t n = count;
         for (std::size_t i = first; i <= last; ++i) {
@@ -99,7 +195,8 @@ struct phong_fragment_queue {
     /// two batches); with AVX2 and 8-lane batches, left-packed by one permute a component from
     /// a table of the 256 masks and stored whole the same way; otherwise lane by lane through
     /// append().
-    void append_lanes(colour_type* pixel, const B (&value)[components], const typename B::mask_type& pass) noexcept {
+    template <class Pixel>
+    void append_lanes(Pixel* pixel, const B (&value)[components], const typename B::mask_type& pass) noexcept {
 #if defined(__AVX512F__)
         if constexpr (lanes == 16 && requires(const B& v, const typename B::mask_type& m) {
                           static_cast<__m512>(v);
@@ -109,7 +206,7 @@ struct phong_fragment_queue {
             const std::size_t n = count; // a local: the intrinsic stores may alias any member
             for (std::size_t k = 0; k < components; ++k)
                 _mm512_storeu_ps(&component[k][n], _mm512_maskz_compress_ps(keep, static_cast<__m512>(value[k])));
-            constexpr long long step = sizeof(colour_type);
+            constexpr long long step = sizeof(Pixel);
             const __m512i base = _mm512_set1_epi64(static_cast<long long>(reinterpret_cast<std::uintptr_t>(pixel)));
             const __m512i low = _mm512_add_epi64(base, _mm512_setr_epi64(0, step, 2 * step, 3 * step, 4 * step,
                                                                          5 * step, 6 * step, 7 * step));
@@ -144,7 +241,7 @@ struct phong_fragment_queue {
             for (std::size_t k = 0; k < components; ++k)
                 _mm256_storeu_ps(&component[k][n], _mm256_permutevar8x32_ps(static_cast<__m256>(value[k]), index));
             const __m256i base = _mm256_set1_epi64x(static_cast<long long>(reinterpret_cast<std::uintptr_t>(pixel)));
-            const __m256i step = _mm256_set1_epi64x(static_cast<long long>(sizeof(colour_type)));
+            const __m256i step = _mm256_set1_epi64x(static_cast<long long>(sizeof(Pixel)));
             const __m256i low = _mm256_cvtepu8_epi64(order_bytes), high = _mm256_cvtepu8_epi64(_mm_srli_si128(order_bytes, 4));
             _mm256_storeu_si256(reinterpret_cast<__m256i*>(&destination[n]),
                                 _mm256_add_epi64(base, _mm256_mul_epu32(low, step)));
@@ -164,9 +261,11 @@ struct phong_fragment_queue {
 
     /// Shades the first min(count, shade_lanes) fragments as one batch SB (the same shader
     /// template on batch_vec3<SB>, the normal renormalised as phong_shading::fragment does),
-    /// stores overflow.map(colour) of each in order and moves the rest to the front. Lanes past
-    /// `count` repeat the last fragment. count must be > 0.
-    template <class Overflow>
+    /// stores as_pixel<Pixel>(overflow.map(colour)) of each in order and moves the rest to the
+    /// front. Lanes past `count` repeat the last fragment. count must be > 0. Into rgba8
+    /// pixels the colours are mapped and encoded in lanes where rgba8_lanes_apply (the same
+    /// operations), then stored four bytes a fragment.
+    template <class Pixel = colour_type, class Overflow>
     void shade_batch(const Shader& shader, const Overflow& overflow) noexcept {
         const std::size_t shaded_count = count < shade_lanes ? count : shade_lanes;
         for (std::size_t k = 0; k < components; ++k)
@@ -184,24 +283,36 @@ struct phong_fragment_queue {
         constexpr std::size_t channels = colour_type::channels;
         alignas(alignment) float shaded[channels][shade_lanes];
         for (std::size_t ch = 0; ch < channels; ++ch) shading_lanes<SB>::store(colour.c[ch], shaded[ch]);
-        for (std::size_t i = 0; i < shaded_count; ++i) {
-            colour_type c{};
-            for (std::size_t ch = 0; ch < channels; ++ch) c.c[ch] = shaded[ch][i];
-            *destination[i] = overflow.map(c);
+        if constexpr (std::is_same_v<Pixel, rgba8> && rgba8_lanes_apply<colour_type, Overflow, B>) {
+            namespace stdx = std::experimental;
+            alignas(alignment) std::int32_t word[shade_lanes];
+            for (std::size_t j = 0; j < shade_lanes; j += lanes) {
+                B c[channels];
+                for (std::size_t ch = 0; ch < channels; ++ch)
+                    c[ch] = overflow.map_lit(B(shaded[ch] + j, stdx::element_aligned));
+                encode_rgba8_lanes(c).copy_to(word + j, stdx::element_aligned);
+            }
+            for (std::size_t i = 0; i < shaded_count; ++i) std::memcpy(destination[i], &word[i], sizeof(rgba8));
+        } else {
+            for (std::size_t i = 0; i < shaded_count; ++i) {
+                colour_type c{};
+                for (std::size_t ch = 0; ch < channels; ++ch) c.c[ch] = shaded[ch][i];
+                *static_cast<Pixel*>(destination[i]) = as_pixel<Pixel>(overflow.map(c));
+            }
         }
         if (count > shade_lanes) { // the walk batch past it to the front, whole (fixed size: vector moves)
             for (std::size_t k = 0; k < components; ++k)
                 std::memcpy(component[k], component[k] + shade_lanes, lanes * sizeof(float));
-            std::memcpy(destination, destination + shade_lanes, lanes * sizeof(colour_type*));
+            std::memcpy(destination, destination + shade_lanes, lanes * sizeof(void*));
         }
         count -= shaded_count;
     }
 
     /// Shades every queued fragment (batches of `shade_lanes`, the last one partial) and
     /// empties the queue.
-    template <class Overflow>
+    template <class Pixel = colour_type, class Overflow>
     void flush(const Shader& shader, const Overflow& overflow) noexcept {
-        while (count > 0) shade_batch(shader, overflow);
+        while (count > 0) shade_batch<Pixel>(shader, overflow);
     }
 };
 
@@ -427,13 +538,12 @@ void walk_lanes(const raster_context& ctx, const triangle_walk& walk, const fixe
 /// for_each_fragment's fragments, in its order, with its bits. Depth is read and written only
 /// at columns of the span.
 struct phong_batch_fill {
-    template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Overflow>
+    template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Overflow, class Pixel>
     static void fill(const Program& program, const typename Program::triangle_state&, const raster_context& ctx,
                      const fixed_triangle& tri, const window_vertex* win, const typename Program::varying* const* vars,
-                     const render_target<typename Program::colour_type>& target, const Overflow& overflow) {
+                     const render_target<Pixel>& target, const Overflow& overflow) {
         namespace stdx = std::experimental;
         using V = typename Program::varying;
-        using Pixel = typename Program::colour_type;
         using queue_type = std::remove_cvref_t<decltype(program.queue)>;
         using B = typename queue_type::batch;
         constexpr std::size_t lanes = B::size(), components = queue_type::components;
@@ -457,14 +567,14 @@ struct phong_batch_fill {
                         for (std::size_t k = 0; k < components; ++k)
                             value[k] = corner[0][k] * w[0] + corner[1][k] * w[1] + corner[2][k] * w[2];
                         queue.append_lanes(pixel, value, pass);
-                        if (queue.count >= queue.shade_lanes) queue.shade_batch(*program.shader, overflow);
+                        if (queue.count >= queue.shade_lanes) queue.template shade_batch<Pixel>(*program.shader, overflow);
                     });
                 return;
             }
         }
         for_each_fragment<Depth, Interp, HasDepth>(ctx, tri, win, vars, target, [&](Pixel* pixel, const V& varying) {
             queue.push(pixel, varying);
-            if (queue.count == queue.shade_lanes) queue.shade_batch(*program.shader, overflow);
+            if (queue.count == queue.shade_lanes) queue.template shade_batch<Pixel>(*program.shader, overflow);
         });
     }
 };
@@ -478,9 +588,10 @@ struct batched_phong_program : interpolator_program<phong_shading, Shader> {
     using batched_fill = phong_batch_fill;
     mutable phong_fragment_queue<Shader, B, SB> queue{};
 
-    template <class Overflow>
+    /// Pixel: the type of the pixels the queued fragments were filled into (fill's target).
+    template <class Pixel = typename Shader::colour_type, class Overflow>
     void finish(const Overflow& overflow) const noexcept {
-        queue.flush(*this->shader, overflow);
+        queue.template flush<Pixel>(*this->shader, overflow);
     }
 };
 
@@ -622,22 +733,23 @@ bool store_rgb_lanes(Pixel* pixel, const B& r, const B& g, const B& b, const typ
 /// lit vertex colours; flat's, of which fragment() keeps the provoking one). With walk_lanes
 /// where it applies, the varying v0 * w0 + v1 * w1 + v2 * w2 is interpolated channel by channel
 /// in lanes (basic_color's operations, in its order), and each passing lane stores
-/// overflow.map(program.fragment(state, its colour)); elsewhere for_each_fragment through
-/// fill_triangle. Either way the pixels get exactly fill_triangle's values. For RGB float
-/// pixels of Gouraud or provoking-vertex flat (colour_fragment_of) under a built-in per-pixel
-/// overflow policy with map_lit (overflow.hpp), the colour (flat: the triangle's, not interpolated) is
-/// mapped in lanes and stored by store_rgb_lanes where the ISA has it (measured: Gouraud 20k
-/// 1 light 6.44 -> 5.44 ms, flat 20k 8 lights 6.22 -> 5.13 ms at 1 thread, medians of 8).
+/// as_pixel(overflow.map(program.fragment(state, its colour))); elsewhere for_each_fragment
+/// through fill_triangle. Either way the pixels get exactly fill_triangle's values. For
+/// Gouraud or provoking-vertex flat (colour_fragment_of) under a built-in per-pixel overflow
+/// policy with map_lit (overflow.hpp), the colour (flat: the triangle's, not interpolated) is
+/// mapped in lanes and stored in lanes: into RGB float pixels by store_rgb_lanes where the ISA
+/// has it (measured: Gouraud 20k 1 light 6.44 -> 5.44 ms, flat 20k 8 lights 6.22 -> 5.13 ms at
+/// 1 thread, medians of 8), into rgba8 pixels (an rgba8 target's tile store) encoded in lanes
+/// (encode_rgba8_lanes) and stored by store_rgba8_lanes.
 struct colour_batch_fill {
-    template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Overflow>
+    template <DepthTest Depth, Interpolation Interp, bool HasDepth, class Program, class Overflow, class Pixel>
     static void fill(const Program& program, const typename Program::triangle_state& state,
                      const raster_context& ctx, const fixed_triangle& tri, const window_vertex* win,
-                     const typename Program::varying* const* vars,
-                     const render_target<typename Program::colour_type>& target, const Overflow& overflow) {
+                     const typename Program::varying* const* vars, const render_target<Pixel>& target,
+                     const Overflow& overflow) {
         namespace stdx = std::experimental;
         using B = typename Program::batch;
         using V = typename Program::varying;
-        using Pixel = typename Program::colour_type;
         constexpr std::size_t lanes = B::size(), channels = V::channels;
         if constexpr (walks_in_lanes<Depth, Interp, B>) {
             const triangle_walk walk = make_triangle_walk(ctx, tri, win);
@@ -654,13 +766,23 @@ struct colour_batch_fill {
                                               std::is_same_v<Pixel, V> && requires(const Overflow& o, const B& c) {
                                                   { o.map_lit(c) } -> std::same_as<B>;
                                               };
-                // flat: the triangle's one colour, mapped and interleaved once for all its pixels
+                constexpr bool lane_words = kind != colour_fragment::unknown && std::is_same_v<Pixel, rgba8> &&
+                                            rgba8_lanes_apply<V, Overflow, B>;
+                // the channels encode_rgba8 reads (r, g, b; gray: one)
+                constexpr std::size_t encoded = channels < 3 ? 1 : 3;
+                // flat: the triangle's one colour, mapped and interleaved (or encoded) once for
+                // all its pixels
                 const auto flat = [&] {
-                    if constexpr (lane_colours && kind == colour_fragment::triangle)
+                    if constexpr (lane_colours && kind == colour_fragment::triangle) {
                         return interleave_rgb(overflow.map_lit(B(state.c[0])), overflow.map_lit(B(state.c[1])),
                                               overflow.map_lit(B(state.c[2])));
-                    else
+                    } else if constexpr (lane_words && kind == colour_fragment::triangle) {
+                        B c[encoded];
+                        for (std::size_t ch = 0; ch < encoded; ++ch) c[ch] = overflow.map_lit(B(state.c[ch]));
+                        return encode_rgba8_lanes(c);
+                    } else {
                         return 0;
+                    }
                 }();
                 walk_lanes<B, Depth, Interp, HasDepth>(
                     ctx, walk, tri, target,
@@ -675,6 +797,17 @@ struct colour_batch_fill {
                                 return;
                             }
                         }
+                        if constexpr (lane_words) {
+                            if constexpr (kind == colour_fragment::interpolated) {
+                                B c[encoded];
+                                for (std::size_t ch = 0; ch < encoded; ++ch)
+                                    c[ch] = overflow.map_lit(corner[0][ch] * w[0] + corner[1][ch] * w[1] + corner[2][ch] * w[2]);
+                                store_rgba8_lanes<B>(pixel, encode_rgba8_lanes(c), pass, whole);
+                            } else {
+                                store_rgba8_lanes<B>(pixel, flat, pass, whole);
+                            }
+                            return;
+                        }
                         // element_aligned: rows of a B of e.g. 5 lanes are not vector aligned
                         float value[channels][lanes];
                         for (std::size_t ch = 0; ch < channels; ++ch)
@@ -684,7 +817,7 @@ struct colour_batch_fill {
                             if (!pass[i]) continue;
                             V v;
                             for (std::size_t ch = 0; ch < channels; ++ch) v.c[ch] = value[ch][i];
-                            pixel[i] = overflow.map(program.fragment(state, v));
+                            pixel[i] = as_pixel<Pixel>(overflow.map(program.fragment(state, v)));
                         }
                     });
                 return;
