@@ -174,9 +174,10 @@ public:
 
     /// A clearing draw into 8-bit RGBA pixels (GL_RGBA / GL_UNSIGNED_BYTE, as OSMesa's buffer
     /// and glReadPixels hold them), with tiled_execution: every tile is cleared, drawn and
-    /// finished in colour type C in a worker's tile store, then quantised by encode_rgba8 as it
-    /// streams to the target (4 bytes a pixel written instead of sizeof(C)). The same pixels
-    /// as to_rgba8 of the clearing draw into a render_target<C>, and the same depths. Needs a
+    /// finished in a worker's rgba8 tile store, each fragment shaded in colour type C and
+    /// quantised by encode_rgba8 as it is stored, then streamed to the target (4 bytes a pixel
+    /// written instead of sizeof(C)). The same pixels as to_rgba8 of the clearing draw into a
+    /// render_target<C>, and the same depths. Needs a
     /// per-pixel overflow policy (a frame pass would come after quantising); throws what the
     /// clearing draw into render_target<C> throws.
     void draw(render_target<rgba8> target, const mesh& m, const material<C>& mat, const glm::mat4& model_view,
