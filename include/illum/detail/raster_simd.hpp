@@ -90,6 +90,17 @@ ILLUM_ALWAYS_INLINE auto encode_rgba8_lanes(const B (&c)[N]) noexcept {
     }
 }
 
+#if defined(__AVX2__)
+/// Mask `pass` of an 8-lane native batch B as a vector whose lanes are -1.0f where it passes and
+/// 0 elsewhere: the sign bits blendv selects by and movemask reads.
+template <class B>
+ILLUM_ALWAYS_INLINE __m256 sign_lanes(const typename B::mask_type& pass) noexcept {
+    B passing(0.0f);
+    where(pass, passing) = B(-1.0f);
+    return static_cast<__m256>(passing);
+}
+#endif
+
 /// Stores the lanes of `pass` of rgba8 words (encode_rgba8_lanes) to pixel + i. With AVX-512
 /// and 16 native lanes: one store under the pass mask. With AVX2 and 8: when `whole` (all 8
 /// pixels may be read and written back) one load, a blend by the pass mask and one store
@@ -116,12 +127,10 @@ ILLUM_ALWAYS_INLINE void store_rgba8_lanes(rgba8* pixel, const I& word, const ty
                       static_cast<__m256i>(word);
                   }) {
         if (whole) {
-            B passing(0.0f);
-            where(pass, passing) = B(-1.0f); // blendv's selector: sign bits
             __m256i* at = reinterpret_cast<__m256i*>(pixel);
             const __m256 stored = _mm256_castsi256_ps(_mm256_loadu_si256(at));
             _mm256_storeu_si256(at, _mm256_castps_si256(_mm256_blendv_ps(
-                                        stored, _mm256_castsi256_ps(static_cast<__m256i>(word)), static_cast<__m256>(passing))));
+                                        stored, _mm256_castsi256_ps(static_cast<__m256i>(word)), sign_lanes<B>(pass))));
             return;
         }
     }
@@ -232,9 +241,7 @@ struct phong_fragment_queue {
                         if (m >> i & 1u) t[m] |= std::uint64_t(i) << (8 * n++);
                 return t;
             }();
-            B passing(0.0f);
-            where(pass, passing) = B(-1.0f);
-            const unsigned keep = unsigned(_mm256_movemask_ps(static_cast<__m256>(passing)));
+            const unsigned keep = unsigned(_mm256_movemask_ps(sign_lanes<B>(pass)));
             const std::uint64_t order = packed_lanes[keep];
             const __m128i order_bytes = _mm_cvtsi64_si128(static_cast<long long>(order));
             const __m256i index = _mm256_cvtepu8_epi32(order_bytes);
@@ -699,9 +706,7 @@ bool store_rgb_lanes(Pixel* pixel, const rgb_lanes<B, Interleaved>& rgb, const t
                 // a blend with the pixels' own values by the pass mask permuted like the
                 // channels, three whole stores (AVX2's masked store is slow on Zen 3: these
                 // were 0.95-0.97x as fast; docs/speed.md)
-                B passing(0.0f);
-                where(pass, passing) = B(-1.0f);
-                const __m256 keep = static_cast<__m256>(passing); // blendv's selector: sign bits
+                const __m256 keep = sign_lanes<B>(pass);
                 const __m256i lane[3] = {_mm256_setr_epi32(0, 0, 0, 1, 1, 1, 2, 2), _mm256_setr_epi32(2, 3, 3, 3, 4, 4, 4, 5),
                                          _mm256_setr_epi32(5, 5, 6, 6, 6, 7, 7, 7)};
                 for (int o = 0; o < 3; ++o)
@@ -788,11 +793,14 @@ struct colour_batch_fill {
                 walk_lanes<B, Depth, Interp, HasDepth>(
                     ctx, walk, tri, target,
                     [&](Pixel* pixel, const typename B::mask_type& pass, const std::array<B, 3>& w, bool whole) {
+                        // channel ch of the varying v0 * w0 + v1 * w1 + v2 * w2
+                        const auto varying = [&](std::size_t ch) {
+                            return corner[0][ch] * w[0] + corner[1][ch] * w[1] + corner[2][ch] * w[2];
+                        };
                         if constexpr (lane_colours) {
                             if constexpr (kind == colour_fragment::interpolated) {
                                 B c[3];
-                                for (std::size_t ch = 0; ch < 3; ++ch)
-                                    c[ch] = overflow.map_lit(corner[0][ch] * w[0] + corner[1][ch] * w[1] + corner[2][ch] * w[2]);
+                                for (std::size_t ch = 0; ch < 3; ++ch) c[ch] = overflow.map_lit(varying(ch));
                                 if (store_rgb_lanes(pixel, c[0], c[1], c[2], pass, whole)) return;
                             } else if (store_rgb_lanes(pixel, flat, pass, whole)) {
                                 return;
@@ -801,8 +809,7 @@ struct colour_batch_fill {
                         if constexpr (lane_words) {
                             if constexpr (kind == colour_fragment::interpolated) {
                                 B c[encoded];
-                                for (std::size_t ch = 0; ch < encoded; ++ch)
-                                    c[ch] = overflow.map_lit(corner[0][ch] * w[0] + corner[1][ch] * w[1] + corner[2][ch] * w[2]);
+                                for (std::size_t ch = 0; ch < encoded; ++ch) c[ch] = overflow.map_lit(varying(ch));
                                 store_rgba8_lanes<B>(pixel, encode_rgba8_lanes(c), pass, whole);
                             } else {
                                 store_rgba8_lanes<B>(pixel, flat, pass, whole);
@@ -811,9 +818,7 @@ struct colour_batch_fill {
                         }
                         // element_aligned: rows of a B of e.g. 5 lanes are not vector aligned
                         float value[channels][lanes];
-                        for (std::size_t ch = 0; ch < channels; ++ch)
-                            (corner[0][ch] * w[0] + corner[1][ch] * w[1] + corner[2][ch] * w[2])
-                                .copy_to(value[ch], stdx::element_aligned);
+                        for (std::size_t ch = 0; ch < channels; ++ch) varying(ch).copy_to(value[ch], stdx::element_aligned);
                         for (std::size_t i = 0; i < lanes; ++i) {
                             if (!pass[i]) continue;
                             V v;
