@@ -177,9 +177,8 @@ public:
     /// finished in a worker's rgba8 tile store, each fragment shaded in colour type C and
     /// quantised by encode_rgba8 as it is stored, then streamed to the target (4 bytes a pixel
     /// written instead of sizeof(C)). The same pixels as to_rgba8 of the clearing draw into a
-    /// render_target<C>, and the same depths. Needs a
-    /// per-pixel overflow policy (a frame pass would come after quantising); throws what the
-    /// clearing draw into render_target<C> throws.
+    /// render_target<C>, and the same depths. Needs a per-pixel overflow policy (a frame pass
+    /// would come after quantising); throws what the clearing draw into render_target<C> throws.
     void draw(render_target<rgba8> target, const mesh& m, const material<C>& mat, const glm::mat4& model_view,
               const glm::mat4& projection, const clear_values<C>& clear) const
         requires Exec::tiled && PerPixelOverflow<Overflow, C> && requires(const C& c) { encode_rgba8(c); }

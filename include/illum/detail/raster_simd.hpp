@@ -74,6 +74,11 @@ ILLUM_ALWAYS_INLINE auto unorm8_of_lanes(B v) noexcept {
     return stdx::static_simd_cast<I>(v * B(255.0f) + B(0.5f));
 }
 
+/// How many leading channels of an N-channel colour encode_rgba8 reads: r, g, b (three), or
+/// with fewer than three channels the first one (gray).
+template <std::size_t N>
+inline constexpr std::size_t rgba8_encoded_channels = N < 3 ? 1 : 3;
+
 /// encode_rgba8 of a colour without alpha whose channels are given in lanes, each lane's four
 /// bytes as one 32-bit integer in memory order (r in the low byte): r, g, b from channels 0,
 /// 1, 2 (fewer than three channels: channel 0 replicated), alpha 255.
@@ -295,8 +300,9 @@ struct phong_fragment_queue {
             namespace stdx = std::experimental;
             alignas(alignment) std::int32_t word[shade_lanes];
             for (std::size_t j = 0; j < shade_lanes; j += lanes) {
-                B c[channels];
-                for (std::size_t ch = 0; ch < channels; ++ch)
+                constexpr std::size_t encoded = rgba8_encoded_channels<channels>;
+                B c[encoded];
+                for (std::size_t ch = 0; ch < encoded; ++ch)
                     c[ch] = overflow.map_lit(B(shaded[ch] + j, stdx::element_aligned));
                 encode_rgba8_lanes(c).copy_to(word + j, stdx::element_aligned);
             }
@@ -774,8 +780,7 @@ struct colour_batch_fill {
                                               };
                 constexpr bool lane_words = kind != colour_fragment::unknown && std::is_same_v<Pixel, rgba8> &&
                                             rgba8_lanes_apply<V, Overflow, B>;
-                // the channels encode_rgba8 reads (r, g, b; gray: one)
-                constexpr std::size_t encoded = channels < 3 ? 1 : 3;
+                constexpr std::size_t encoded = rgba8_encoded_channels<channels>;
                 // flat: the triangle's one colour, mapped and interleaved (or encoded) once for
                 // all its pixels
                 const auto flat = [&] {
