@@ -12,8 +12,11 @@
 // to the target by one thread, as llvmpipe bins glClear into its tiles); the first frame is
 // not timed. Variants *_rgba8 draw into 8-bit RGBA pixels (renderer::draw into
 // render_target<rgba8>: shaded in rgb_f, quantised as each tile streams out), the format
-// llvmpipe renders and OSMesa copies to the caller; the others into rgb_f. glibc's heap
-// trimming is off (mallopt, as peer_bench does for llvmpipe).
+// llvmpipe renders and OSMesa copies to the caller; the others into rgb_f. Variants
+// *_rgba8_discard_depth draw the same into rgba8 with depth_store::discard: the depth test runs
+// in each tile's store as always, but no depth is written to the target's depth view (a frame
+// of which only the image is wanted; llvmpipe, a GL depth buffer, always stores its depth).
+// glibc's heap trimming is off (mallopt, as peer_bench does for llvmpipe).
 #include "peer.hpp"
 
 #include <illum/execution.hpp>
@@ -36,7 +39,8 @@ const illum::mesh& sphere_mesh(const peer::tessellation& t) {
 
 /// Pixel: the colour target's pixels, rgb_f (as shaded, 12 bytes) or rgba8 (quantised as each
 /// tile streams out, 4 bytes: the format llvmpipe renders and OSMesa copies out).
-template <class Interp, class Fragments, class Math, class Pixel = illum::rgb_f>
+template <class Interp, class Fragments, class Math, class Pixel = illum::rgb_f,
+          illum::depth_store After = illum::depth_store::keep>
 void frame(benchmark::State& state, peer::tessellation t, peer::light_setup lights, unsigned threads) {
     using C = illum::rgb_f;
     constexpr int width = 1920, height = 1080;
@@ -54,7 +58,7 @@ void frame(benchmark::State& state, peer::tessellation t, peer::light_setup ligh
     const illum::material<C> mat = s.material<float>();
     const glm::mat4 model_view(s.model_view()), projection(s.projection(width, height));
     const illum::clear_values<C> clear{C::zero(), 1.0f};
-    const auto one = [&] { r.draw({colour.view(), depth.view()}, m, mat, model_view, projection, clear); };
+    const auto one = [&] { r.draw({colour.view(), depth.view(), After}, m, mat, model_view, projection, clear); };
     one();
     for (auto _ : state) {
         one();
@@ -67,12 +71,13 @@ void frame(benchmark::State& state, peer::tessellation t, peer::light_setup ligh
     state.counters["threads"] = double(threads);
 }
 
-template <class Interp, class Fragments, class Math, class Pixel = illum::rgb_f>
+template <class Interp, class Fragments, class Math, class Pixel = illum::rgb_f,
+          illum::depth_store After = illum::depth_store::keep>
 void register_one(const char* mode, peer::tessellation t, peer::light_setup l, const char* variant) {
     for (unsigned threads : {1u, 2u}) {
         const std::string name = std::string("illum/1920x1080/") + t.name + "/" + peer::name(l) + "/" + mode + "/t" +
                                  std::to_string(threads) + "/" + variant;
-        benchmark::RegisterBenchmark(name.c_str(), frame<Interp, Fragments, Math, Pixel>, t, l, threads)
+        benchmark::RegisterBenchmark(name.c_str(), frame<Interp, Fragments, Math, Pixel, After>, t, l, threads)
             ->Unit(benchmark::kMillisecond)
             ->UseRealTime();
     }
@@ -107,6 +112,7 @@ int main(int argc, char** argv) {
         using simd = illum::simd_fragments<>;
         using simd2 = illum::simd_fragments<illum::batch_f, 2>; // Phong shaded two batches a call
         const auto mix8 = peer::light_setup::mix8;
+        constexpr auto discard = illum::depth_store::discard;
         register_one<illum::phong_shading, scalar_fragments, exact_math>("glsl_blinn_phong", t, mix8, "scalar_exact");
         register_one<illum::phong_shading, simd, exact_math>("glsl_blinn_phong", t, mix8, "simd_exact");
         register_one<illum::phong_shading, scalar_fragments, fast_pow_math>("glsl_blinn_phong", t, mix8, "scalar_fast_pow");
@@ -115,17 +121,23 @@ int main(int argc, char** argv) {
         register_one<illum::phong_shading, simd2, fast_pow_math>("glsl_blinn_phong", t, mix8, "simd2_fast_pow");
         register_one<illum::phong_shading, simd2, fast_pow_math, illum::rgba8>("glsl_blinn_phong", t, mix8,
                                                                              "simd2_fast_pow_rgba8");
+        register_one<illum::phong_shading, simd2, fast_pow_math, illum::rgba8, discard>(
+            "glsl_blinn_phong", t, mix8, "simd2_fast_pow_rgba8_discard_depth");
         for (auto l : {peer::light_setup::dir1, mix8}) {
             register_one<illum::gouraud_shading, scalar_fragments, exact_math>("gl_smooth", t, l, "scalar_exact");
             register_one<illum::gouraud_shading, simd, exact_math>("gl_smooth", t, l, "simd_exact");
             register_one<illum::gouraud_shading, simd, fast_pow_math>("gl_smooth", t, l, "simd_fast_pow");
             register_one<illum::gouraud_shading, simd, fast_pow_math, illum::rgba8>("gl_smooth", t, l,
                                                                                    "simd_fast_pow_rgba8");
+            register_one<illum::gouraud_shading, simd, fast_pow_math, illum::rgba8, discard>(
+                "gl_smooth", t, l, "simd_fast_pow_rgba8_discard_depth");
             register_one<illum::flat_shading<>, scalar_fragments, exact_math>("gl_flat", t, l, "scalar_exact");
             register_one<illum::flat_shading<>, simd, exact_math>("gl_flat", t, l, "simd_exact");
             register_one<illum::flat_shading<>, simd, fast_pow_math>("gl_flat", t, l, "simd_fast_pow");
             register_one<illum::flat_shading<>, simd, fast_pow_math, illum::rgba8>("gl_flat", t, l,
                                                                                   "simd_fast_pow_rgba8");
+            register_one<illum::flat_shading<>, simd, fast_pow_math, illum::rgba8, discard>(
+                "gl_flat", t, l, "simd_fast_pow_rgba8_discard_depth");
         }
     }
     for (unsigned threads : {1u, 2u}) {

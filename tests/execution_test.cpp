@@ -439,9 +439,12 @@ struct padded_target {
                 depth[std::size_t(y) * std::size_t(stride) + std::size_t(x)] = stale_depth(x, y);
             }
     }
-    render_target<C> target(bool with_depth) {
+    render_target<C> target(bool with_depth, depth_store after = depth_store::keep) {
         return {image_view<C>(colour.data(), width, height, stride),
-                with_depth ? image_view<float>(depth.data(), width, height, stride) : image_view<float>{}};
+                with_depth ? image_view<float>(depth.data(), width, height, stride) : image_view<float>{}, after};
+    }
+    bool same_colours(const padded_target& o) const {
+        return std::memcmp(colour.data(), o.colour.data(), colour.size() * sizeof(C)) == 0;
     }
     bool operator==(const padded_target& o) const {
         return std::memcmp(colour.data(), o.colour.data(), colour.size() * sizeof(C)) == 0 &&
@@ -453,6 +456,7 @@ struct clear_setup {
     int width = 123, height = 77, pad = 0;
     viewport view{0, 0, 123, 77};
     bool with_depth = true;
+    depth_store after = depth_store::keep;
 };
 
 const clear_values<C> clear_to{C{{0.125f, 0.25f, 0.375f}}, 0.97f};
@@ -467,7 +471,7 @@ padded_target draw_cleared(const mesh& m, const clear_setup& s, Exec exec, bool 
     r.options().view = s.view;
     r.options().cull = cull_mode::back;
     padded_target t(s.width, s.height, s.pad);
-    const render_target<C> target = t.target(s.with_depth);
+    const render_target<C> target = t.target(s.with_depth, s.after);
     const glm::mat4 model_view = glm::translate(glm::mat4(1), glm::vec3(0.1f, -0.05f, -3.0f));
     const glm::mat4 projection =
         glm::perspective(glm::radians(50.0f), float(std::max(s.view.width, 1)) / float(std::max(s.view.height, 1)), 0.5f, 10.0f);
@@ -573,6 +577,95 @@ TEST_CASE("a clearing draw of no triangles or outside the viewport clears the wh
     }
 }
 
+namespace {
+
+/// Clearing draws with depth_store::discard against the sequential clear-then-draw with the
+/// depth kept: the same colours everywhere (the depth test still runs: the soup's triangles
+/// overlap, so its colours differ without a depth view), and a tiled draw whose tile stores
+/// fit leaves every depth pixel (padding too) as it was.
+template <class Interp, class Fragments>
+void check_discard(const clear_setup& s, std::initializer_list<std::pair<unsigned, int>> runs, bool stores_fit) {
+    const std::vector<mesh> meshes = {uv_sphere(1.f, 12, 20), triangle_soup(7, 60)};
+    clear_setup discard = s;
+    discard.after = depth_store::discard;
+    const padded_target untouched(s.width, s.height, s.pad);
+    for (std::size_t mi = 0; mi < meshes.size(); ++mi) {
+        INFO("mesh " << mi << " pad " << s.pad);
+        const padded_target reference = draw_cleared<Interp, Fragments>(meshes[mi], s, sequential_execution{}, false);
+        if (mi == 1) {
+            clear_setup no_depth = s;
+            no_depth.with_depth = false;
+            REQUIRE_FALSE(draw_cleared<Interp, Fragments>(meshes[mi], no_depth, sequential_execution{}, false)
+                              .same_colours(reference));
+        }
+        CHECK(draw_cleared<Interp, Fragments>(meshes[mi], discard, sequential_execution{}, true).same_colours(reference));
+        for (const auto& [threads, tile] : runs) {
+            INFO("threads " << threads << " tile " << tile);
+            const padded_target t = draw_cleared<Interp, Fragments>(meshes[mi], discard, tiled_execution{threads, tile}, true);
+            CHECK(t.same_colours(reference));
+            if (stores_fit) CHECK(std::memcmp(t.depth.data(), untouched.depth.data(), t.depth.size() * sizeof(float)) == 0);
+        }
+    }
+}
+
+template <class Interp, class Fragments>
+void check_discard_setups() {
+    clear_setup full;
+    check_discard<Interp, Fragments>(full, {{1u, 16}, {2u, 64}, {3u, 13}, {2u, 1000}}, true);
+    clear_setup partial = full; // viewport partly outside the target; rows with padding
+    partial.view = {-9, 11, 110, 60};
+    partial.pad = 5;
+    check_discard<Interp, Fragments>(partial, {{2u, 16}, {3u, 29}}, true);
+}
+
+} // namespace
+
+TEST_CASE("a clearing draw with depth_store::discard: the same colours, the depth view not written",
+          "[execution][clear][discard]") {
+    check_discard_setups<flat_shading<>, scalar_fragments>();
+    check_discard_setups<gouraud_shading, simd_fragments<>>();
+    check_discard_setups<phong_shading, simd_fragments<>>();
+    // stores too large (tile 1000 on 600 x 600 with depth): tiles drawn in the target, which then
+    // is their depth buffer; the colours still those of the kept-depth draw
+    clear_setup big;
+    big.width = big.height = 600;
+    big.view = {0, 0, 600, 600};
+    check_discard<phong_shading, simd_fragments<>>(big, {{2u, 1000}}, false);
+    // nothing drawn (no triangles, or a viewport off the target): the colour clear only
+    mesh none = uv_sphere(1.f, 4, 6);
+    none.indices.clear();
+    const padded_target untouched(123, 77, 0);
+    for (const viewport v : {viewport{0, 0, 123, 77}, viewport{200, 200, 50, 50}}) {
+        clear_setup s;
+        s.view = v;
+        s.after = depth_store::discard;
+        for (const mesh& m : {none, uv_sphere(1.f, 8, 12)}) {
+            if (v.x == 0 && !m.indices.empty()) continue;
+            const padded_target t = draw_cleared<gouraud_shading, simd_fragments<>>(m, s, tiled_execution{2, 16}, true);
+            CHECK(cleared_pixels(t) == s.width * s.height);
+            CHECK(std::memcmp(t.depth.data(), untouched.depth.data(), t.depth.size() * sizeof(float)) == 0);
+            CHECK(cleared_pixels(draw_cleared<gouraud_shading, simd_fragments<>>(m, s, sequential_execution{}, true)) ==
+                  s.width * s.height);
+        }
+    }
+}
+
+TEST_CASE("a target's depth_after is checked at the door", "[execution][validation][discard]") {
+    const mesh m = uv_sphere(1.f, 4, 6);
+    renderer<C, gouraud_shading, blinn_phong, lights_t, clamp_overflow, infinite_viewer, exact_math,
+             perspective_correct, depth_less, tiled_execution>
+        r(scene_lights(), {}, {}, {}, {}, {}, tiled_execution{2, 8});
+    r.options().view = {0, 0, 16, 16};
+    image<C> colour(16, 16, C::gray_level(0.5f));
+    image<float> depth(16, 16, 0.5f);
+    const render_target<C> bad{colour.view(), depth.view(), static_cast<depth_store>(7)};
+    CHECK_THROWS_WITH(r.draw(bad, m, material<C>{}, glm::mat4(1), glm::mat4(1), clear_values<C>{}),
+                      Catch::Contains("depth_after must be depth_store::keep or depth_store::discard"));
+    CHECK_THROWS_AS(r.draw(bad, m, material<C>{}, glm::mat4(1), glm::mat4(1)), invalid_parameter);
+    colour.view().for_each([](const C& c) { REQUIRE(c == C::gray_level(0.5f)); });
+    depth.view().for_each([](float d) { REQUIRE(d == 0.5f); });
+}
+
 TEST_CASE("clear values are checked before any pixel is written", "[execution][clear][validation]") {
     const mesh m = uv_sphere(1.f, 4, 6);
     renderer<C, gouraud_shading, blinn_phong, lights_t, clamp_overflow, infinite_viewer, exact_math,
@@ -618,7 +711,8 @@ std::pair<std::vector<Pixel>, std::vector<float>> draw_hdr(const mesh& m, const 
     for (std::size_t i = 0; i < depth.size(); ++i) depth[i] = stale_depth(int(i % std::size_t(stride)), int(i / std::size_t(stride)));
     const render_target<Pixel> target{image_view<Pixel>(colour.data(), s.width, s.height, stride),
                                       s.with_depth ? image_view<float>(depth.data(), s.width, s.height, stride)
-                                                   : image_view<float>{}};
+                                                   : image_view<float>{},
+                                      s.after};
     const glm::mat4 model_view = glm::translate(glm::mat4(1), glm::vec3(0.1f, -0.05f, -3.0f));
     const glm::mat4 projection = glm::perspective(
         glm::radians(50.0f), float(std::max(s.view.width, 1)) / float(std::max(s.view.height, 1)), 0.5f, 10.0f);
@@ -641,7 +735,9 @@ void check_rgba8(const clear_setup& s, std::initializer_list<std::pair<unsigned,
     const std::vector<mesh> meshes = {uv_sphere(1.f, 12, 20), triangle_soup(7, 60)};
     for (std::size_t mi = 0; mi < meshes.size(); ++mi) {
         const mesh& m = meshes[mi];
-        const auto [ref_colour, ref_depth] = draw_hdr<C, Interp, Fragments>(m, s, sequential_execution{}, stale_f);
+        clear_setup kept = s;
+        kept.after = depth_store::keep;
+        const auto [ref_colour, ref_depth] = draw_hdr<C, Interp, Fragments>(m, kept, sequential_execution{}, stale_f);
         int lit_over = 0, negative = 0;
         for (const C& c : ref_colour) {
             lit_over += c[0] > 1.0f && c[2] < 3.0f; // a shaded pixel, not the clear colour
@@ -664,16 +760,24 @@ void check_rgba8(const clear_setup& s, std::initializer_list<std::pair<unsigned,
             }
             CHECK(wrong == 0);
             CHECK(stale == 0);
-            CHECK(std::memcmp(depth.data(), ref_depth.data(), depth.size() * sizeof(float)) == 0);
+            if (s.after == depth_store::keep) {
+                CHECK(std::memcmp(depth.data(), ref_depth.data(), depth.size() * sizeof(float)) == 0);
+            } else { // discarded: rgba8 tiles are always drawn in stores, so the view is never written
+                int written = 0;
+                for (std::size_t i = 0; i < depth.size(); ++i)
+                    written += depth[i] != stale_depth(int(i % std::size_t(stride)), int(i / std::size_t(stride)));
+                CHECK(written == 0);
+            }
         }
     }
 }
 
 template <class Interp, class Fragments>
-void check_rgba8_setups() {
+void check_rgba8_setups(depth_store after = depth_store::keep) {
     for (bool with_depth : {true, false}) {
         clear_setup full;
         full.with_depth = with_depth;
+        full.after = after;
         check_rgba8<Interp, Fragments>(full, {{1u, 16}, {2u, 64}, {3u, 13}});
         clear_setup partial = full; // viewport partly outside the target: the rest is cleared encoded
         partial.view = {-9, 11, 110, 60};
@@ -695,6 +799,13 @@ TEST_CASE("a clearing draw into rgba8 pixels is encode_rgba8 of the draw into rg
           "[execution][clear][rgba8]") {
     check_rgba8_setups<phong_shading, simd_fragments<>>();
     check_rgba8_setups<gouraud_shading, simd_fragments<>>();
+}
+
+TEST_CASE("a clearing draw into rgba8 pixels with depth_store::discard: the same pixels, no depth written",
+          "[execution][clear][rgba8][discard]") {
+    check_rgba8_setups<gouraud_shading, simd_fragments<>>(depth_store::discard);
+    check_rgba8_setups<flat_shading<>, simd_fragments<>>(depth_store::discard);
+    check_rgba8_setups<phong_shading, simd_fragments<>>(depth_store::discard);
 }
 
 TEST_CASE("a clearing draw into rgba8 pixels uses tile stores beyond max_tile_store_bytes", "[execution][clear][rgba8]") {

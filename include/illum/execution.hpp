@@ -298,12 +298,14 @@ public:
         if (depth_) fill_run(depth_.get() + first, count, values.depth);
     }
 
-    /// Copies tile [x0, x1) x [y0, y1) to the same pixels of `destination` (stream_copy).
+    /// Copies tile [x0, x1) x [y0, y1) to the same pixels of `destination` (stream_copy): the
+    /// colour, and the depth where the store and `destination` both have it.
     void write_back(const render_target<P>& destination, int x0, int x1, int y0, int y1) const noexcept {
         const std::size_t n = std::size_t(x1 - x0);
+        const bool depth = depth_ && !destination.depth.empty();
         for (int y = y0; y < y1; ++y) {
             stream_copy(destination.colour.row(y) + x0, colour_.get() + index(x0, y), n * sizeof(P));
-            if (depth_) stream_copy(destination.depth.row(y) + x0, depth_.get() + index(x0, y), n * sizeof(float));
+            if (depth) stream_copy(destination.depth.row(y) + x0, depth_.get() + index(x0, y), n * sizeof(float));
         }
     }
 
@@ -358,7 +360,10 @@ struct no_late_vertices {};
 /// tile without triangles is streamed to the target from one row of clear values instead),
 /// else in the target itself, just before its triangles. An rgba8 target (P = rgba8) needs
 /// `clear` (not null): its tiles are always drawn in a tile_store and quantised as they are
-/// written back (tile_store::write_back).
+/// written back (tile_store::write_back). A clearing draw into a target whose depth_after is
+/// depth_store::discard writes no depth outside the tile stores (neither outside the scissor
+/// nor when a stored tile is streamed out); its depth view is written only by tiles drawn in
+/// the target itself (stores too large).
 /// `late_vertices`, unless no_late_vertices, is called once after the binning and before any
 /// triangle is drawn, with one flag per vertex: nonzero exactly for the corners of binned
 /// triangles (those that can draw something), the only vertices whose varyings the draw
@@ -375,7 +380,12 @@ void draw_tiled(unsigned threads, int tile, const Program& program, const Prepar
     static_assert(!encoded || std::is_same_v<P, rgba8>, "a target's pixels are the colour type or rgba8");
     if constexpr (encoded)
         if (!clear) return; // not reached: the renderer draws into rgba8 targets by clearing draws only
-    if (clear) clear_outside_scissor(threads, target, *clear, ctx);
+    // depth_store::discard in a clearing draw: depth outside the scissor is never read, and a
+    // tile drawn in a tile store keeps its depth there: `kept`, the pixels the draw must leave
+    // in the target, is then the target without its depth view
+    render_target<P> kept = target;
+    if (clear && target.depth_after == depth_store::discard) kept.depth = {};
+    if (clear) clear_outside_scissor(threads, kept, *clear, ctx);
     if (ctx.column_begin >= ctx.column_end || ctx.row_begin >= ctx.row_end) return;
     const tile_grid grid = make_tile_grid(ctx, tile);
     const std::size_t triangles = indices.size() / 3;
@@ -463,7 +473,7 @@ void draw_tiled(unsigned threads, int tile, const Program& program, const Prepar
             clear_row.reset(new P[std::size_t(grid.size)]);
             clear_rectangle(render_target<P>{image_view<P>(clear_row.get(), grid.size, 1, grid.size), {}}, *clear, 0,
                             grid.size, 0, 1);
-            if (!target.depth.empty()) {
+            if (!kept.depth.empty()) {
                 clear_depth_row.reset(new float[std::size_t(grid.size)]);
                 fill_run(clear_depth_row.get(), std::size_t(grid.size), clear->depth);
             }
@@ -506,7 +516,7 @@ void draw_tiled(unsigned threads, int tile, const Program& program, const Prepar
             }
             if (store) { // queued fragments point into the store: shade them before it moves on
                 finish_program<P>(local, overflow);
-                store->write_back(target, x0, x1, y0, y1);
+                store->write_back(kept, x0, x1, y0, y1);
             }
         }
         finish_program<P>(local, overflow);

@@ -60,13 +60,24 @@ struct raster_options {
 template <class P>
 concept TargetPixel = Colour<P> || std::same_as<P, rgba8>;
 
+/// What a draw leaves in its target's depth view (Vulkan's store operation of a depth
+/// attachment). keep: every pixel's depth after the draw, as an OpenGL depth buffer.
+/// discard: depth is cleared, tested and written as usual while the draw runs, but the view's
+/// pixels afterwards are unspecified; a clearing draw (renderer::draw with clear values) with
+/// tiled_execution then keeps each tile's depth only in its worker's tile store and never
+/// writes the view (for a frame of which only the colour image is wanted: 4 bytes a pixel of
+/// memory traffic fewer).
+enum class depth_store { keep, discard };
+
 /// Where a draw writes: colour image (row 0 = top) and an optional depth image of the same
-/// size (empty view: no depth test, no depth writes). Window row y is image row
-/// colour.height() - 1 - y. Targets are at most 2^20 pixels wide and high.
+/// size (empty view: no depth test, no depth writes), and what the draw leaves in the depth
+/// view (depth_store). Window row y is image row colour.height() - 1 - y. Targets are at most
+/// 2^20 pixels wide and high.
 template <TargetPixel P>
 struct render_target {
     image_view<P> colour;
     image_view<float> depth;
+    depth_store depth_after = depth_store::keep;
 };
 
 /// What a clearing draw (renderer::draw with clear values) sets every pixel of its target to
@@ -230,6 +241,8 @@ template <TargetPixel P>
 void validate_target(const render_target<P>& t, const char* where) {
     require(t.depth.empty() || (t.depth.width() == t.colour.width() && t.depth.height() == t.colour.height()),
             where, "target depth view must be empty or the size of the colour view");
+    require(t.depth_after == depth_store::keep || t.depth_after == depth_store::discard, where,
+            "target depth_after must be depth_store::keep or depth_store::discard");
 }
 
 template <Colour C>

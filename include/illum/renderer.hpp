@@ -164,7 +164,8 @@ public:
     /// view) and then draw(target, m, mat, model_view, projection). With tiled_execution each
     /// worker clears, draws and finishes a tile in its own cache-sized buffer and streams it to
     /// the target, so the target is written once and never read (llvmpipe bins glClear into
-    /// its tiles likewise). Throws what draw() throws, and invalid_parameter when a clear colour
+    /// its tiles likewise); with target.depth_after = depth_store::discard the depth stays in
+    /// those buffers and the target's depth view is not written. Throws what draw() throws, and invalid_parameter when a clear colour
     /// channel is not finite or the clear depth is outside [0, 1], before any pixel is written.
     void draw(render_target<C> target, const mesh& m, const material<C>& mat, const glm::mat4& model_view,
               const glm::mat4& projection, const clear_values<C>& clear) const {
@@ -209,8 +210,12 @@ private:
         detail::validate_target(target, "renderer::draw");
         detail::validate_execution(execution_, "renderer::draw");
         if (target.colour.empty()) return;
-        if (m.indices.empty()) { // nothing to draw: at most the clear
-            if (clear) clear_target(target, *clear);
+        if (m.indices.empty()) { // nothing to draw: at most the clear (no depth needed when discarded)
+            if (clear) {
+                render_target<P> cleared = target;
+                if (target.depth_after == depth_store::discard) cleared.depth = {};
+                clear_target(cleared, *clear);
+            }
             return;
         }
 

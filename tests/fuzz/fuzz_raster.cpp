@@ -317,6 +317,29 @@ void render(const fuzz::fuzz_scene<C>& scene, const draw_input& d, range_rule ru
                 fuzz::violation("rgba8 clearing draw's depth differs", where, i, double(depth_of_pixels.depth[i]),
                                 double(sequential.depth[i]));
         }
+        // again with depth_store::discard: the same pixels, and (rgba8 tiles are always drawn
+        // in stores) the depth view not written at all
+        for (int y = 0; y < d.height; ++y)
+            for (int x = 0; x < d.width; ++x) {
+                pixels[cleared.index(x, y)] = stale;
+                if (d.depth) depth_of_pixels.depth[cleared.index(x, y)] = 0.375f; // a write would show
+            }
+        const std::vector<float> depth_before = depth_of_pixels.depth;
+        render_target<rgba8> discarding = target;
+        discarding.depth_after = depth_store::discard;
+        try {
+            r.draw(discarding, d.geometry, scene.surface, d.model_view, d.projection, clear_to);
+        } catch (const invalid_parameter&) {
+            fuzz::violation("rgba8 clearing draw with discarded depth rejected what sequential accepted", where, 0, 0, 0);
+        }
+        for (std::size_t i = 0; i < pixels.size(); ++i) {
+            const rgba8 want = sequential.inside(i) ? encode_rgba8(sequential.colour[i]) : guard_pixel;
+            if (!(pixels[i] == want))
+                fuzz::violation("rgba8 clearing draw with discarded depth differs", where, i, pixels[i].r, want.r);
+            if (std::memcmp(&depth_before[i], &depth_of_pixels.depth[i], sizeof(float)) != 0)
+                fuzz::violation("discarded depth was written", where, i, double(depth_of_pixels.depth[i]),
+                                double(depth_before[i]));
+        }
     }
     if constexpr (simd_batches<C, Interp>) {
         guarded_target<C> batched(d);
