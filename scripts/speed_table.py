@@ -94,13 +94,20 @@ def main():
             q = [one / both for one, both in zip(row[5], two[0][5])]
             pairs.append(f"{row[0]}/{row[1]}/{row[2]} {row[4]} {med(q):.2f}x ({min(q):.2f}-{max(q):.2f})")
     print("Two threads against one (illum, median of the rounds' ratios, range): " + "; ".join(pairs) + ".")
-    best = {}
-    for row in rows:
-        k = (row[2], row[3])
-        best[k] = max(best.get(k, 0), med(ratios(row)))
-    print()
-    print("Best llvmpipe / illum ratio (median of rounds) per mode and thread count: " +
-          "; ".join(f"{m} t{t} {v:.2f}x" for (m, t), v in sorted(best.items(), key=lambda kv: (mode_order.get(kv[0][0], 9), kv[0][1]))) + ".")
+    # variants *_discard_depth store no depth (depth_store::discard), which llvmpipe always does:
+    # their best ratios are listed apart
+    for discarded, what in ((False, "depth stored, as llvmpipe does"), (True, "depth discarded (*_discard_depth)")):
+        best = {}
+        for row in rows:
+            if row[4].endswith("_discard_depth") != discarded:
+                continue
+            k = (row[2], row[3])
+            best[k] = max(best.get(k, 0), med(ratios(row)))
+        if not best:
+            continue
+        print()
+        print(f"Best llvmpipe / illum ratio (median of rounds) per mode and thread count, {what}: " +
+              "; ".join(f"{m} t{t} {v:.2f}x" for (m, t), v in sorted(best.items(), key=lambda kv: (mode_order.get(kv[0][0], 9), kv[0][1]))) + ".")
 
 
 if __name__ == "__main__":
