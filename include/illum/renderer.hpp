@@ -165,8 +165,9 @@ public:
     /// worker clears, draws and finishes a tile in its own cache-sized buffer and streams it to
     /// the target, so the target is written once and never read (llvmpipe bins glClear into
     /// its tiles likewise); with target.depth_after = depth_store::discard the depth stays in
-    /// those buffers and the target's depth view is not written. Throws what draw() throws, and invalid_parameter when a clear colour
-    /// channel is not finite or the clear depth is outside [0, 1], before any pixel is written.
+    /// those buffers and the target's depth view is not written. Throws what draw() throws,
+    /// and invalid_parameter when a clear colour channel is not finite or the clear depth is
+    /// outside [0, 1], before any pixel is written.
     void draw(render_target<C> target, const mesh& m, const material<C>& mat, const glm::mat4& model_view,
               const glm::mat4& projection, const clear_values<C>& clear) const {
         detail::validate_clear(clear, "renderer::draw");
