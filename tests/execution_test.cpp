@@ -650,12 +650,23 @@ TEST_CASE("a clearing draw with depth_store::discard: the same colours, the dept
     }
 }
 
-TEST_CASE("a target's depth_after is checked at the door", "[execution][validation][discard]") {
-    const mesh m = uv_sphere(1.f, 4, 6);
+namespace {
+
+/// The renderer of the tests of what is checked at the door: tiled Gouraud on 2 threads, a 16 x
+/// 16 viewport.
+auto validation_renderer() {
     renderer<C, gouraud_shading, blinn_phong, lights_t, clamp_overflow, infinite_viewer, exact_math,
              perspective_correct, depth_less, tiled_execution>
         r(scene_lights(), {}, {}, {}, {}, {}, tiled_execution{2, 8});
     r.options().view = {0, 0, 16, 16};
+    return r;
+}
+
+} // namespace
+
+TEST_CASE("a target's depth_after is checked at the door", "[execution][validation][discard]") {
+    const mesh m = uv_sphere(1.f, 4, 6);
+    const auto r = validation_renderer();
     image<C> colour(16, 16, C::gray_level(0.5f));
     image<float> depth(16, 16, 0.5f);
     const render_target<C> bad{colour.view(), depth.view(), static_cast<depth_store>(7)};
@@ -668,10 +679,7 @@ TEST_CASE("a target's depth_after is checked at the door", "[execution][validati
 
 TEST_CASE("clear values are checked before any pixel is written", "[execution][clear][validation]") {
     const mesh m = uv_sphere(1.f, 4, 6);
-    renderer<C, gouraud_shading, blinn_phong, lights_t, clamp_overflow, infinite_viewer, exact_math,
-             perspective_correct, depth_less, tiled_execution>
-        r(scene_lights(), {}, {}, {}, {}, {}, tiled_execution{2, 8});
-    r.options().view = {0, 0, 16, 16};
+    const auto r = validation_renderer();
     const float nan = std::nanf("");
     const float inf = std::numeric_limits<float>::infinity();
     for (const clear_values<C>& bad : {clear_values<C>{C{{nan, 0, 0}}, 1.0f}, clear_values<C>{C{{0, inf, 0}}, 1.0f},
@@ -841,10 +849,7 @@ TEST_CASE("a clearing draw into rgba8 pixels with no triangles or an empty viewp
 TEST_CASE("a clearing draw into rgba8 pixels checks clear values before any pixel is written",
           "[execution][clear][rgba8][validation]") {
     const mesh m = uv_sphere(1.f, 4, 6);
-    renderer<C, gouraud_shading, blinn_phong, lights_t, clamp_overflow, infinite_viewer, exact_math,
-             perspective_correct, depth_less, tiled_execution>
-        r(scene_lights(), {}, {}, {}, {}, {}, tiled_execution{2, 8});
-    r.options().view = {0, 0, 16, 16};
+    const auto r = validation_renderer();
     image<rgba8> colour(16, 16, rgba8{1, 2, 3, 4});
     image<float> depth(16, 16, 0.5f);
     CHECK_THROWS_WITH(r.draw({colour.view(), depth.view()}, m, material<C>{}, glm::mat4(1), glm::mat4(1),

@@ -305,18 +305,27 @@ void render(const fuzz::fuzz_scene<C>& scene, const draw_input& d, range_rule ru
                  Depth, tiled_execution>
             r(lights, blinn_phong{}, infinite_viewer{}, exact_math{}, Overflow{}, Interp{}, tiled_execution{2, d.tile});
         r.options() = d.options;
-        try {
-            r.draw(target, d.geometry, scene.surface, d.model_view, d.projection, clear_to);
-        } catch (const invalid_parameter&) {
-            fuzz::violation("rgba8 clearing draw rejected what sequential accepted", where, 0, 0, 0);
-        }
-        for (std::size_t i = 0; i < pixels.size(); ++i) {
-            const rgba8 want = sequential.inside(i) ? encode_rgba8(sequential.colour[i]) : guard_pixel;
-            if (!(pixels[i] == want)) fuzz::violation("rgba8 clearing draw differs from encode_rgba8", where, i, pixels[i].r, want.r);
-            if (std::memcmp(&sequential.depth[i], &depth_of_pixels.depth[i], sizeof(float)) != 0)
-                fuzz::violation("rgba8 clearing draw's depth differs", where, i, double(depth_of_pixels.depth[i]),
-                                double(sequential.depth[i]));
-        }
+        // draws into `t` (its depth view: depth_of_pixels'), then demands encode_rgba8 of the
+        // sequential image, guards untouched, and `want_depth` in the depth buffer
+        const auto draw_rgba8 = [&](const render_target<rgba8>& t, const std::vector<float>& want_depth) {
+            const bool discarded = t.depth_after == depth_store::discard;
+            try {
+                r.draw(t, d.geometry, scene.surface, d.model_view, d.projection, clear_to);
+            } catch (const invalid_parameter&) {
+                fuzz::violation("rgba8 clearing draw rejected what sequential accepted", where, 0, 0, discarded);
+            }
+            for (std::size_t i = 0; i < pixels.size(); ++i) {
+                const rgba8 want = sequential.inside(i) ? encode_rgba8(sequential.colour[i]) : guard_pixel;
+                if (!(pixels[i] == want))
+                    fuzz::violation(discarded ? "rgba8 clearing draw with discarded depth differs"
+                                              : "rgba8 clearing draw differs from encode_rgba8",
+                                    where, i, pixels[i].r, want.r);
+                if (std::memcmp(&want_depth[i], &depth_of_pixels.depth[i], sizeof(float)) != 0)
+                    fuzz::violation(discarded ? "discarded depth was written" : "rgba8 clearing draw's depth differs",
+                                    where, i, double(depth_of_pixels.depth[i]), double(want_depth[i]));
+            }
+        };
+        draw_rgba8(target, sequential.depth);
         // again with depth_store::discard: the same pixels, and (rgba8 tiles are always drawn
         // in stores) the depth view not written at all
         for (int y = 0; y < d.height; ++y)
@@ -327,19 +336,7 @@ void render(const fuzz::fuzz_scene<C>& scene, const draw_input& d, range_rule ru
         const std::vector<float> depth_before = depth_of_pixels.depth;
         render_target<rgba8> discarding = target;
         discarding.depth_after = depth_store::discard;
-        try {
-            r.draw(discarding, d.geometry, scene.surface, d.model_view, d.projection, clear_to);
-        } catch (const invalid_parameter&) {
-            fuzz::violation("rgba8 clearing draw with discarded depth rejected what sequential accepted", where, 0, 0, 0);
-        }
-        for (std::size_t i = 0; i < pixels.size(); ++i) {
-            const rgba8 want = sequential.inside(i) ? encode_rgba8(sequential.colour[i]) : guard_pixel;
-            if (!(pixels[i] == want))
-                fuzz::violation("rgba8 clearing draw with discarded depth differs", where, i, pixels[i].r, want.r);
-            if (std::memcmp(&depth_before[i], &depth_of_pixels.depth[i], sizeof(float)) != 0)
-                fuzz::violation("discarded depth was written", where, i, double(depth_of_pixels.depth[i]),
-                                double(depth_before[i]));
-        }
+        draw_rgba8(discarding, depth_before);
     }
     if constexpr (simd_batches<C, Interp>) {
         guarded_target<C> batched(d);
