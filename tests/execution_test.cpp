@@ -447,7 +447,7 @@ struct padded_target {
         return std::memcmp(colour.data(), o.colour.data(), colour.size() * sizeof(C)) == 0;
     }
     bool operator==(const padded_target& o) const {
-        return std::memcmp(colour.data(), o.colour.data(), colour.size() * sizeof(C)) == 0 &&
+        return same_colours(o) &&
                std::memcmp(depth.data(), o.depth.data(), depth.size() * sizeof(float)) == 0;
     }
 };

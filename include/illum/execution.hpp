@@ -380,11 +380,10 @@ void draw_tiled(unsigned threads, int tile, const Program& program, const Prepar
     static_assert(!encoded || std::is_same_v<P, rgba8>, "a target's pixels are the colour type or rgba8");
     if constexpr (encoded)
         if (!clear) return; // not reached: the renderer draws into rgba8 targets by clearing draws only
-    // depth_store::discard in a clearing draw: depth outside the scissor is never read, and a
-    // tile drawn in a tile store keeps its depth there: `kept`, the pixels the draw must leave
-    // in the target, is then the target without its depth view
-    render_target<P> kept = target;
-    if (clear && target.depth_after == depth_store::discard) kept.depth = {};
+    // `kept`: the pixels the draw must leave in the target; without its depth view for a
+    // clearing draw with depth_store::discard (depth outside the scissor is never read, and a
+    // tile drawn in a tile store keeps its depth there)
+    const render_target<P> kept = clear ? kept_after_draw(target) : target;
     if (clear) clear_outside_scissor(threads, kept, *clear, ctx);
     if (ctx.column_begin >= ctx.column_end || ctx.row_begin >= ctx.row_end) return;
     const tile_grid grid = make_tile_grid(ctx, tile);

@@ -245,6 +245,14 @@ void validate_target(const render_target<P>& t, const char* where) {
             "target depth_after must be depth_store::keep or depth_store::discard");
 }
 
+/// What of `t` a clearing draw must leave set for its caller: all of it, or with
+/// depth_store::discard its colour only (the depth view dropped).
+template <TargetPixel P>
+render_target<P> kept_after_draw(render_target<P> t) noexcept {
+    if (t.depth_after == depth_store::discard) t.depth = {};
+    return t;
+}
+
 template <Colour C>
 void validate_clear(const clear_values<C>& clear, const char* where) {
     for (std::size_t i = 0; i < C::channels; ++i)

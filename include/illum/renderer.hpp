@@ -211,12 +211,8 @@ private:
         detail::validate_target(target, "renderer::draw");
         detail::validate_execution(execution_, "renderer::draw");
         if (target.colour.empty()) return;
-        if (m.indices.empty()) { // nothing to draw: at most the clear (no depth needed when discarded)
-            if (clear) {
-                render_target<P> cleared = target;
-                if (target.depth_after == depth_store::discard) cleared.depth = {};
-                clear_target(cleared, *clear);
-            }
+        if (m.indices.empty()) { // nothing to draw: at most the clear (no depth when discarded)
+            if (clear) clear_target(detail::kept_after_draw(target), *clear);
             return;
         }
 
