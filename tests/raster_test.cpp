@@ -432,6 +432,60 @@ TEST_CASE("both interpolations give the vertex values exactly at the vertices", 
     }
 }
 
+TEST_CASE("a vertex on a pixel centre the triangle covers gets its varying exactly, any triangle and 1/w",
+          "[raster][interpolation]") {
+    // At a vertex on a covered pixel centre the edge value weighting it is the triangle's whole
+    // doubled area and the other two are 0: b = (area / area, 0, 0) = (1, 0, 0) exactly, and
+    // perspective_correct's t / sum is t / t = 1, so the varying is the vertex's own, bit for
+    // bit, whatever the triangle's shape, winding, slot of the vertex and 1/w at each corner
+    // (a reciprocal multiply, x * (1 / x), is not always 1 in float). Random triangles, the
+    // vertex at a random centre of a 64 x 64 target; only covered vertices are checked (both
+    // edges through it owned by the fill rule).
+    constexpr int size = 64; // a power of two: pixel <-> NDC exact in float
+    std::mt19937 rng(20261218);
+    std::uniform_int_distribution<int> centre(4, size - 5);
+    std::uniform_real_distribution<float> offset(-30.0f, 30.0f), w_of(0.125f, 8.0f), value(0.01f, 1.0f);
+    const rgb_f sentinel = rgb_f::splat(-1);
+    int covered = 0, tried = 0;
+    for (int mode = 0; mode < 2; ++mode)
+        for (int round = 0; round < 3000; ++round) {
+            const float vx = float(centre(rng)) + 0.5f, vy = float(centre(rng)) + 0.5f;
+            glm::vec2 win[3] = {{vx, vy},
+                                {vx + offset(rng), vy + offset(rng)},
+                                {vx + offset(rng), vy + offset(rng)}};
+            rgb_f values[3];
+            float w[3];
+            for (int k = 0; k < 3; ++k) {
+                values[k] = rgb_f{{value(rng), value(rng), value(rng)}};
+                w[k] = w_of(rng);
+            }
+            const int slot = round % 3; // which argument is the vertex on the centre
+            std::swap(win[0], win[slot]);
+            std::swap(values[0], values[slot]);
+            clip_vertex<rgb_f> v[3];
+            for (int k = 0; k < 3; ++k)
+                v[k] = {{(win[k].x / (size / 2.0f) - 1) * w[k], (win[k].y / (size / 2.0f) - 1) * w[k], 0, w[k]},
+                        values[k]};
+            image<rgb_f> img(size, size, sentinel);
+            raster_options o = full_view(size, size);
+            o.cull = cull_mode::none;
+            const render_target<rgb_f> target{img.view(), {}};
+            if (mode == 0)
+                draw_triangle<depth_less, perspective_correct>(value_program{}, o, v[0], v[1], v[2], 0, target,
+                                                                keep_hdr{});
+            else
+                draw_triangle<depth_less, screen_linear>(value_program{}, o, v[0], v[1], v[2], 0, target, keep_hdr{});
+            ++tried;
+            const rgb_f& at_vertex = img(int(win[slot].x), size - 1 - int(win[slot].y));
+            if (at_vertex == sentinel) continue; // the vertex's centre belongs to a neighbour
+            ++covered;
+            INFO("mode " << mode << " round " << round);
+            REQUIRE(at_vertex == values[slot]);
+        }
+    CHECK(tried == 6000);
+    CHECK(covered > 1000); // about a quarter of the corners are owned by both of their edges
+}
+
 namespace {
 /// A target view into a larger buffer: `guard` sentinel pixels on every side.
 struct guarded {
