@@ -198,7 +198,8 @@ struct tile_grid {
     int shift; // log2(size) when size is a power of two, else -1
     std::size_t count() const noexcept { return std::size_t(columns) * std::size_t(rows); }
     /// The tile column (row) holding pixel offset `d` >= 0 from x0 (y0): d / size, a shift for
-    /// power-of-two tiles (the default 64) instead of an integer division per triangle corner.
+    /// power-of-two tiles (e.g. 64) instead of an integer division per triangle corner (the
+    /// default 96 divides).
     int tile_of(int d) const noexcept { return shift >= 0 ? d >> shift : d / size; }
 };
 
