@@ -413,4 +413,7 @@ TEST_CASE("clearing draws into rgba8 pixels encode in the tile store exactly as 
     compare_rgba8<phong_shading, simd_fragments<>>(keep_hdr{});
     compare_rgba8<phong_shading, simd_fragments<batch_f, 2>>(clamp_overflow{0.6f});
     compare_rgba8<gouraud_shading, scalar_fragments>(keep_hdr{});
+    // 16 lanes on any ISA: boxes of 4 to 7 columns walked and encoded in half batches
+    compare_rgba8<gouraud_shading, simd_fragments<stdx::fixed_size_simd<float, 16>>>(keep_hdr{});
+    compare_rgba8<flat_shading<>, simd_fragments<stdx::fixed_size_simd<float, 16>>>(clamp_overflow{0.6f});
 }

@@ -117,7 +117,7 @@ frame render_walk(const mesh& first, const mesh& second, const walk_setup& s) {
 }
 
 /// The depth tests under which every walked program and lane count is compared: flat as well
-/// as Phong and Gouraud, and Phong also with 8 and 16 fixed lanes; the other depth tests walk
+/// as Phong and Gouraud, all three also with 16 fixed lanes and Phong with 8; the other depth tests walk
 /// Phong and Gouraud with the native batch. Lane count, program and depth function are
 /// independent parts of the walker (the depth test is depth_lanes<Depth>::pass on whole
 /// batches), so two depth functions, LESS being the one of every other case in this file,
@@ -126,19 +126,21 @@ frame render_walk(const mesh& first, const mesh& second, const walk_setup& s) {
 template <class Depth>
 inline constexpr bool fully_walked = std::is_same_v<Depth, depth_less> || std::is_same_v<Depth, depth_lequal>;
 
-/// scalar vs SIMD (the native batch; for Phong under fully_walked<Depth> also 8 and 16 fixed
-/// lanes) for one depth test, setup and interpolator; returns the reference frame.
+/// scalar vs SIMD (the native batch; under fully_walked<Depth> also 16 fixed lanes, and 8 for
+/// Phong) for one depth test, setup and interpolator; returns the reference frame.
 template <class Depth, class ScreenInterp, class Interp>
 frame compare_walk_of(const mesh& first, const mesh& second, const walk_setup& s) {
     INFO((std::is_same_v<Interp, phong_shading> ? "Phong" : std::is_same_v<Interp, gouraud_shading> ? "Gouraud" : "flat"));
     const frame reference = render_walk<Depth, scalar_fragments, ScreenInterp, Interp>(first, second, s);
     CHECK(same_bits(reference, render_walk<Depth, simd_fragments<>, ScreenInterp, Interp>(first, second, s)));
-    if constexpr (std::is_same_v<Interp, phong_shading> && fully_walked<Depth>) {
+    if constexpr (std::is_same_v<Interp, phong_shading> && fully_walked<Depth>)
         CHECK(same_bits(reference, render_walk<Depth, simd_fragments<stdx::fixed_size_simd<float, 8>>, ScreenInterp,
                                                Interp>(first, second, s)));
+    // 16 lanes: the colour walks (Gouraud, flat) take boxes of 4 to 7 columns in half batches
+    // (detail::half_batch_t), on any ISA
+    if constexpr (fully_walked<Depth>)
         CHECK(same_bits(reference, render_walk<Depth, simd_fragments<stdx::fixed_size_simd<float, 16>>, ScreenInterp,
                                                Interp>(first, second, s)));
-    }
     return reference;
 }
 

@@ -100,7 +100,8 @@ struct batched_vertex_lighting {
 /// so without FMA contraction (-ffp-contract=off, or an ISA without FMA) images are
 /// bit-identical to scalar_fragments; with contraction each shaded value may differ by a few
 /// ulp (tests/simd_raster_test.cpp). Interpolators whose varying is a float colour (Gouraud,
-/// flat at a provoking vertex) walk their pixels B::size() columns at a time the same way
+/// flat at a provoking vertex) walk their pixels B::size() columns at a time (half as many in
+/// boxes narrower than half a batch, when B has 16 lanes or more) the same way
 /// (coverage, depth, weights and the colour interpolation in lanes; detail/raster_simd.hpp)
 /// and light their vertices B::size() per shader call (`vertex_lighting`; interpolators with
 /// lights_vertices_v), same bit-identity rule; other interpolators use the scalar program. B: any

@@ -741,9 +741,27 @@ bool store_rgb_lanes(Pixel* pixel, const B& r, const B& g, const B& b, const typ
     return store_rgb_lanes(pixel, interleave_rgb(r, g, b), pass, whole);
 }
 
+/// The batch the colour walk uses for boxes narrower than half of B: B's element type on half
+/// of its lanes (the ISA's narrower registers, deduce_t) when B has 16 or more, else void (no
+/// narrower walk). With AVX-512's 16 lanes, a box of 4 to 7 columns would take the scalar
+/// walk; with 8 lanes (ymm) it is walked in lanes (in-process A/B, docs/speed.md "Session 22":
+/// Gouraud and flat 200k 1.06x-1.11x, 20k 1.03x-1.05x). Halving again (4 lanes for 2 or 3
+/// columns) measured no faster.
+template <class B>
+struct half_batch {
+    using type = void;
+};
+template <class B>
+    requires(B::size() >= 16)
+struct half_batch<B> {
+    using type = std::experimental::simd<element_t<B>, std::experimental::simd_abi::deduce_t<element_t<B>, B::size() / 2>>;
+};
+template <class B>
+using half_batch_t = typename half_batch<B>::type;
+
 /// The fill of batched_colour_program: programs whose varying is a float colour (Gouraud's
 /// lit vertex colours; flat's, of which fragment() keeps the provoking one). With walk_lanes
-/// where it applies, the varying v0 * w0 + v1 * w1 + v2 * w2 is interpolated channel by channel
+/// where it applies (batch B, or half_batch_t<B> for a box narrower than half of B), the varying v0 * w0 + v1 * w1 + v2 * w2 is interpolated channel by channel
 /// in lanes (basic_color's operations, in its order), and each passing lane stores
 /// as_pixel(overflow.map(program.fragment(state, its colour))); elsewhere for_each_fragment
 /// through fill_triangle. Either way the pixels get exactly fill_triangle's values. For
@@ -762,49 +780,46 @@ struct colour_batch_fill {
         namespace stdx = std::experimental;
         using B = typename Program::batch;
         using V = typename Program::varying;
-        constexpr std::size_t lanes = B::size(), channels = V::channels;
+        constexpr std::size_t channels = V::channels;
         if constexpr (walks_in_lanes<Depth, Interp, B>) {
             const triangle_walk walk = make_triangle_walk(ctx, tri, win);
-            // half a batch of columns: with the per-lane stores a whole batch was needed for the
-            // lanes to pay (a quarter batch made the 200k-triangle sphere 13 % slower); with the
-            // lane stores half a batch is 1.09-1.18x faster than a whole one on the 20k and 200k
-            // spheres (1 thread, 6 rounds) and a quarter batch no better than half
-            if (lane_walk_applies<B>(walk, tri, int(lanes / 2))) {
-                B corner[3][channels];
+            // the lane walk with batch W (B, or H: half of B's lanes)
+            const auto walk_with = [&]<class W>(std::type_identity<W>) {
+                W corner[3][channels];
                 for (int j = 0; j < 3; ++j)
-                    for (std::size_t ch = 0; ch < channels; ++ch) corner[j][ch] = B(vars[tri.slot[j]]->c[ch]);
+                    for (std::size_t ch = 0; ch < channels; ++ch) corner[j][ch] = W(vars[tri.slot[j]]->c[ch]);
                 constexpr colour_fragment kind = colour_fragment_of<typename Program::interpolator_type>;
                 constexpr bool lane_colours = kind != colour_fragment::unknown && channels == 3 && V::lit_channels == 3 &&
-                                              std::is_same_v<Pixel, V> && requires(const Overflow& o, const B& c) {
-                                                  { o.map_lit(c) } -> std::same_as<B>;
+                                              std::is_same_v<Pixel, V> && requires(const Overflow& o, const W& c) {
+                                                  { o.map_lit(c) } -> std::same_as<W>;
                                               };
                 constexpr bool lane_words = kind != colour_fragment::unknown && std::is_same_v<Pixel, rgba8> &&
-                                            rgba8_lanes_apply<V, Overflow, B>;
+                                            rgba8_lanes_apply<V, Overflow, W>;
                 constexpr std::size_t encoded = rgba8_encoded_channels<channels>;
                 // flat: the triangle's one colour, mapped and interleaved (or encoded) once for
                 // all its pixels
                 const auto flat = [&] {
                     if constexpr (lane_colours && kind == colour_fragment::triangle) {
-                        return interleave_rgb(overflow.map_lit(B(state.c[0])), overflow.map_lit(B(state.c[1])),
-                                              overflow.map_lit(B(state.c[2])));
+                        return interleave_rgb(overflow.map_lit(W(state.c[0])), overflow.map_lit(W(state.c[1])),
+                                              overflow.map_lit(W(state.c[2])));
                     } else if constexpr (lane_words && kind == colour_fragment::triangle) {
-                        B c[encoded];
-                        for (std::size_t ch = 0; ch < encoded; ++ch) c[ch] = overflow.map_lit(B(state.c[ch]));
+                        W c[encoded];
+                        for (std::size_t ch = 0; ch < encoded; ++ch) c[ch] = overflow.map_lit(W(state.c[ch]));
                         return encode_rgba8_lanes(c);
                     } else {
                         return 0;
                     }
                 }();
-                walk_lanes<B, Depth, Interp, HasDepth>(
+                walk_lanes<W, Depth, Interp, HasDepth>(
                     ctx, walk, tri, target,
-                    [&](Pixel* pixel, const typename B::mask_type& pass, const std::array<B, 3>& w, bool whole) {
+                    [&](Pixel* pixel, const typename W::mask_type& pass, const std::array<W, 3>& w, bool whole) {
                         // channel ch of the varying v0 * w0 + v1 * w1 + v2 * w2
                         const auto varying = [&](std::size_t ch) {
                             return corner[0][ch] * w[0] + corner[1][ch] * w[1] + corner[2][ch] * w[2];
                         };
                         if constexpr (lane_colours) {
                             if constexpr (kind == colour_fragment::interpolated) {
-                                B c[3];
+                                W c[3];
                                 for (std::size_t ch = 0; ch < 3; ++ch) c[ch] = overflow.map_lit(varying(ch));
                                 if (store_rgb_lanes(pixel, c[0], c[1], c[2], pass, whole)) return;
                             } else if (store_rgb_lanes(pixel, flat, pass, whole)) {
@@ -813,26 +828,45 @@ struct colour_batch_fill {
                         }
                         if constexpr (lane_words) {
                             if constexpr (kind == colour_fragment::interpolated) {
-                                B c[encoded];
+                                W c[encoded];
                                 for (std::size_t ch = 0; ch < encoded; ++ch) c[ch] = overflow.map_lit(varying(ch));
-                                store_rgba8_lanes<B>(pixel, encode_rgba8_lanes(c), pass, whole);
+                                store_rgba8_lanes<W>(pixel, encode_rgba8_lanes(c), pass, whole);
                             } else {
-                                store_rgba8_lanes<B>(pixel, flat, pass, whole);
+                                store_rgba8_lanes<W>(pixel, flat, pass, whole);
                             }
                             return;
                         }
                         // element_aligned: rows of a B of e.g. 5 lanes are not vector aligned
-                        float value[channels][lanes];
+                        float value[channels][W::size()];
                         for (std::size_t ch = 0; ch < channels; ++ch) varying(ch).copy_to(value[ch], stdx::element_aligned);
-                        for (std::size_t i = 0; i < lanes; ++i) {
+                        for (std::size_t i = 0; i < W::size(); ++i) {
                             if (!pass[i]) continue;
                             V v;
                             for (std::size_t ch = 0; ch < channels; ++ch) v.c[ch] = value[ch][i];
                             pixel[i] = as_pixel<Pixel>(overflow.map(program.fragment(state, v)));
                         }
                     });
-                return;
-            }
+            };
+            // half a batch of columns: with the per-lane stores a whole batch was needed for the
+            // lanes to pay (a quarter batch made the 200k-triangle sphere 13 % slower); with the
+            // lane stores half a batch is 1.09-1.18x faster than a whole one on the 20k and 200k
+            // spheres (1 thread, 6 rounds) and a quarter batch no better than half. Narrower
+            // boxes try half_batch_t<B> by the same rule (4 to 7 columns with 16 lanes).
+            const int width = tri.column_end - tri.column_begin;
+            const auto narrowest = [&]<class W>(const auto& self, std::type_identity<W>) -> bool {
+                if constexpr (walks_in_lanes<Depth, Interp, W>) {
+                    if (width >= int(W::size() / 2)) {
+                        if (!lane_walk_applies<W>(walk, tri, int(W::size() / 2))) return false;
+                        walk_with(std::type_identity<W>{});
+                        return true;
+                    }
+                }
+                if constexpr (!std::is_void_v<half_batch_t<W>>)
+                    return self(self, std::type_identity<half_batch_t<W>>{});
+                else
+                    return false;
+            };
+            if (narrowest(narrowest, std::type_identity<B>{})) return;
         }
         fill_triangle<Depth, Interp, HasDepth>(program, state, ctx, tri, win, vars, target, overflow);
     }
