@@ -422,8 +422,15 @@ bool lane_walk_applies(const triangle_walk& walk, const fixed_triangle& tri, int
 /// of at most 2 B::size() columns (those rows are not trimmed) is walked as one or two groups
 /// a row with their lanes' edge values stepped from row to row, instead of three 64-bit edge
 /// evaluations and a loop over the groups a row (A/B: one group, flat 1.02x-1.08x, Gouraud
-/// 0.96x-1.03x; then up to two, 1.00x-1.07x more).
-template <class B, DepthTest Depth, Interpolation Interp, bool HasDepth, class Pixel, class Chunk>
+/// 0.96x-1.03x; then up to two, 1.00x-1.07x more). SkipEmpty: a group with no covered lane
+/// returns before its divisions and one whose lanes all fail the depth test before `chunk`;
+/// without it every group of the box runs to `chunk` (with an empty mask where nothing
+/// passes, which must then write nothing): branches at a small triangle's edges mispredict,
+/// and where the chunk is cheap (flat's one colour stored) that costs more than the work
+/// they skip (in-process A/B, flat 20k / 200k rgba8 1.04x / 1.06x; Gouraud 0.98x / 1.01x,
+/// docs/speed.md "Session 22").
+template <class B, DepthTest Depth, Interpolation Interp, bool HasDepth, bool SkipEmpty = true, class Pixel,
+          class Chunk>
 void walk_lanes(const raster_context& ctx, const triangle_walk& walk, const fixed_triangle& tri,
                 const render_target<Pixel>& target, const Chunk& chunk) {
     namespace stdx = std::experimental;
@@ -460,7 +467,8 @@ void walk_lanes(const raster_context& ctx, const triangle_walk& walk, const fixe
             // both exact, and the conversion is monotonic)
             covered = f[0] >= bias[0] && f[1] >= bias[1] && f[2] >= bias[2];
             if (n < lanes) covered = covered && inside;
-            if (stdx::none_of(covered)) return;
+            if constexpr (SkipEmpty)
+                if (stdx::none_of(covered)) return;
         }
         // lanes not covered get e_i = area (b_i = 1): finite, positive weight sums
         std::array<B, 3> b;
@@ -483,7 +491,8 @@ void walk_lanes(const raster_context& ctx, const triangle_walk& walk, const fixe
             else
                 where(inside, stored).copy_from(depth, stdx::element_aligned);
             pass = pass && depth_lanes<Depth>::pass(clamped, stored);
-            if (stdx::none_of(pass)) return;
+            if constexpr (SkipEmpty)
+                if (stdx::none_of(pass)) return;
             if (whole) { // the stored values kept where lanes fail, one whole store
                 // (AVX2's masked store, vmaskmovps, took 4.1 ns in a loop on Zen 3 against
                 // 0.95 ns for a blend and a whole store; flat 20k 1 light 1 thread 1.07x
@@ -810,7 +819,9 @@ struct colour_batch_fill {
                         return 0;
                     }
                 }();
-                walk_lanes<W, Depth, Interp, HasDepth>(
+                // flat with its colour stored in lanes: a chunk too cheap for the early returns
+                constexpr bool skip_empty = !(kind == colour_fragment::triangle && (lane_colours || lane_words));
+                walk_lanes<W, Depth, Interp, HasDepth, skip_empty>(
                     ctx, walk, tri, target,
                     [&](Pixel* pixel, const typename W::mask_type& pass, const std::array<W, 3>& w, bool whole) {
                         // channel ch of the varying v0 * w0 + v1 * w1 + v2 * w2
