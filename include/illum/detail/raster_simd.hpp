@@ -792,12 +792,24 @@ struct colour_batch_fill {
         constexpr std::size_t channels = V::channels;
         if constexpr (walks_in_lanes<Depth, Interp, B>) {
             const triangle_walk walk = make_triangle_walk(ctx, tri, win);
+            constexpr colour_fragment kind = colour_fragment_of<typename Program::interpolator_type>;
+            // channel ch of the triangle's colour (flat's, which fragment() keeps; 0 otherwise,
+            // never read): read here, not in walk_with, whose template would name state.c for
+            // programs whose triangle state has none (clang checks such non-dependent uses in
+            // a generic lambda's discarded branches)
+            const auto triangle_channel = [&](std::size_t ch) -> float {
+                if constexpr (kind == colour_fragment::triangle) {
+                    return state.c[ch];
+                } else {
+                    (void)ch;
+                    return 0.0f;
+                }
+            };
             // the lane walk with batch W (B, or H: half of B's lanes)
             const auto walk_with = [&]<class W>(std::type_identity<W>) {
                 W corner[3][channels];
                 for (int j = 0; j < 3; ++j)
                     for (std::size_t ch = 0; ch < channels; ++ch) corner[j][ch] = W(vars[tri.slot[j]]->c[ch]);
-                constexpr colour_fragment kind = colour_fragment_of<typename Program::interpolator_type>;
                 constexpr bool lane_colours = kind != colour_fragment::unknown && channels == 3 && V::lit_channels == 3 &&
                                               std::is_same_v<Pixel, V> && requires(const Overflow& o, const W& c) {
                                                   { o.map_lit(c) } -> std::same_as<W>;
@@ -809,11 +821,12 @@ struct colour_batch_fill {
                 // all its pixels
                 const auto flat = [&] {
                     if constexpr (lane_colours && kind == colour_fragment::triangle) {
-                        return interleave_rgb(overflow.map_lit(W(state.c[0])), overflow.map_lit(W(state.c[1])),
-                                              overflow.map_lit(W(state.c[2])));
+                        return interleave_rgb(overflow.map_lit(W(triangle_channel(0))),
+                                              overflow.map_lit(W(triangle_channel(1))),
+                                              overflow.map_lit(W(triangle_channel(2))));
                     } else if constexpr (lane_words && kind == colour_fragment::triangle) {
                         W c[encoded];
-                        for (std::size_t ch = 0; ch < encoded; ++ch) c[ch] = overflow.map_lit(W(state.c[ch]));
+                        for (std::size_t ch = 0; ch < encoded; ++ch) c[ch] = overflow.map_lit(W(triangle_channel(ch)));
                         return encode_rgba8_lanes(c);
                     } else {
                         return 0;
