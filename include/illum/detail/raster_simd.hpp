@@ -427,7 +427,7 @@ bool lane_walk_applies(const triangle_walk& walk, const fixed_triangle& tri, int
 /// without it every group of the box runs to `chunk` (with an empty mask where nothing
 /// passes, which must then write nothing): branches at a small triangle's edges mispredict,
 /// and where the chunk is cheap (flat's one colour stored) that costs more than the work
-/// they skip (in-process A/B, flat 20k / 200k rgba8 1.04x / 1.06x; Gouraud 0.98x / 1.01x,
+/// they skip (in-process A/B, flat 20k / 200k rgba8 1.05x / 1.05x; Gouraud 0.98x / 1.01x,
 /// docs/speed.md "Session 22").
 template <class B, DepthTest Depth, Interpolation Interp, bool HasDepth, bool SkipEmpty = true, class Pixel,
           class Chunk>
@@ -754,7 +754,7 @@ bool store_rgb_lanes(Pixel* pixel, const B& r, const B& g, const B& b, const typ
 /// of its lanes (the ISA's narrower registers, deduce_t) when B has 16 or more, else void (no
 /// narrower walk). With AVX-512's 16 lanes, a box of 4 to 7 columns would take the scalar
 /// walk; with 8 lanes (ymm) it is walked in lanes (in-process A/B, docs/speed.md "Session 22":
-/// Gouraud and flat 200k 1.06x-1.11x, 20k 1.03x-1.05x). Halving again (4 lanes for 2 or 3
+/// Gouraud and flat 200k 1.09x-1.11x, 20k 1.03x-1.04x). Halving again (4 lanes for 2 or 3
 /// columns) measured no faster.
 template <class B>
 struct half_batch {
@@ -770,8 +770,8 @@ using half_batch_t = typename half_batch<B>::type;
 
 /// The fill of batched_colour_program: programs whose varying is a float colour (Gouraud's
 /// lit vertex colours; flat's, of which fragment() keeps the provoking one). With walk_lanes
-/// where it applies (batch B, or half_batch_t<B> for a box narrower than half of B), the varying v0 * w0 + v1 * w1 + v2 * w2 is interpolated channel by channel
-/// in lanes (basic_color's operations, in its order), and each passing lane stores
+/// where it applies (batch B, or half_batch_t<B> for a box narrower than half of B), the
+/// varying v0 * w0 + v1 * w1 + v2 * w2 is interpolated channel by channel in lanes (basic_color's operations, in its order), and each passing lane stores
 /// as_pixel(overflow.map(program.fragment(state, its colour))); elsewhere for_each_fragment
 /// through fill_triangle. Either way the pixels get exactly fill_triangle's values. For
 /// Gouraud or provoking-vertex flat (colour_fragment_of) under a built-in per-pixel overflow
@@ -876,21 +876,18 @@ struct colour_batch_fill {
             // lane stores half a batch is 1.09-1.18x faster than a whole one on the 20k and 200k
             // spheres (1 thread, 6 rounds) and a quarter batch no better than half. Narrower
             // boxes try half_batch_t<B> by the same rule (4 to 7 columns with 16 lanes).
-            const int width = tri.column_end - tri.column_begin;
-            const auto narrowest = [&]<class W>(const auto& self, std::type_identity<W>) -> bool {
-                if constexpr (walks_in_lanes<Depth, Interp, W>) {
-                    if (width >= int(W::size() / 2)) {
-                        if (!lane_walk_applies<W>(walk, tri, int(W::size() / 2))) return false;
-                        walk_with(std::type_identity<W>{});
-                        return true;
+            constexpr int lanes = int(B::size());
+            if (lane_walk_applies<B>(walk, tri, lanes / 2)) {
+                walk_with(std::type_identity<B>{});
+                return;
+            }
+            using H = half_batch_t<B>;
+            if constexpr (!std::is_void_v<H>)
+                if constexpr (walks_in_lanes<Depth, Interp, H>)
+                    if (tri.column_end - tri.column_begin < lanes / 2 && lane_walk_applies<H>(walk, tri, lanes / 4)) {
+                        walk_with(std::type_identity<H>{});
+                        return;
                     }
-                }
-                if constexpr (!std::is_void_v<half_batch_t<W>>)
-                    return self(self, std::type_identity<half_batch_t<W>>{});
-                else
-                    return false;
-            };
-            if (narrowest(narrowest, std::type_identity<B>{})) return;
         }
         fill_triangle<Depth, Interp, HasDepth>(program, state, ctx, tri, win, vars, target, overflow);
     }
