@@ -223,16 +223,20 @@ private:
         // every element is written by the vertex stage below, so not value-initialised: zeroing
         // them was serial work of the calling thread (5 MB for a 200k-triangle sphere's Phong
         // varyings; 2 threads, that frame 1.05x faster without it)
-        const std::unique_ptr<glm::vec3[]> eye_positions(new glm::vec3[n]);
+        // eye positions are kept only for the face normals that read them (for Phong varyings
+        // they were 1.2 MB more written a 200k-triangle sphere, a cold-cache stream)
+        constexpr bool keeps_eye = uses_face_normal_v<Interp>;
+        const std::unique_ptr<glm::vec3[]> eye_positions(keeps_eye ? new glm::vec3[n] : nullptr);
         const std::unique_ptr<clip_vertex<varying_type>[]> vertices(new clip_vertex<varying_type>[n]);
         const detail::vertex_transform xf{model_view, projection, normal_matrix};
         const bool has_normals = !m.normals.empty();
-        // eye and clip positions of vertex i; returns its unit eye-space normal (0 without normals)
+        // eye and clip positions of vertex i: the clip position stored, the unit eye-space
+        // normal (0 without normals) and the eye position returned
         const auto transform = [&](std::size_t i) {
             const auto t = xf.transform<float>(m.positions[i], has_normals ? &m.normals[i] : nullptr);
-            eye_positions[i] = t.eye;
+            if constexpr (keeps_eye) eye_positions[i] = t.eye;
             vertices[i].position = glm::vec4(t.clip[0], t.clip[1], t.clip[2], t.clip[3]);
-            return t.normal;
+            return eye_vertex{t.eye, t.normal};
         };
         // f(first, count) for each run of `lanes` consecutive vertices (the last one shorter),
         // on the execution's threads when tiled
@@ -274,7 +278,7 @@ private:
             each_run(lighting::lanes, [&](std::size_t first, std::size_t count) {
                 lighting::transform_only(xf, &m.positions[first], count,
                                          [&](std::size_t i, const glm::vec3& eye, const glm::vec4& clip) {
-                                             if constexpr (uses_face_normal_v<Interp>) eye_positions[first + i] = eye;
+                                             if constexpr (keeps_eye) eye_positions[first + i] = eye;
                                              vertices[first + i].position = clip;
                                          });
             });
@@ -283,7 +287,7 @@ private:
             using lighting = typename Fragments::vertex_lighting;
             each_run(lighting::lanes, [&](std::size_t first, std::size_t count) {
                 const auto store = [&](std::size_t i, const glm::vec3& eye, const glm::vec4& clip, const C& colour) {
-                    eye_positions[first + i] = eye;
+                    if constexpr (keeps_eye) eye_positions[first + i] = eye;
                     vertices[first + i].position = clip;
                     vertices[first + i].varying = colour;
                 };
@@ -292,8 +296,7 @@ private:
             });
         } else {
             each_run(1, [&](std::size_t i, std::size_t) {
-                const glm::vec3 normal = transform(i);
-                vertices[i].varying = interpolator_.vertex(shader, eye_vertex{eye_positions[i], normal});
+                vertices[i].varying = interpolator_.vertex(shader, transform(i));
             });
         }
 
