@@ -351,6 +351,54 @@ TEST_CASE("run_workers reuses the pool's helper threads across calls and grows i
     }
 }
 
+TEST_CASE("index_distributor: each worker's own share front to back, then the others' from the back", "[execution]") {
+    // one caller stands in for every worker in turn: the order is fully determined
+    detail::index_distributor d(10, 2);
+    std::vector<std::uint32_t> got;
+    for (std::uint32_t k; d.next(0, k);) got.push_back(k);
+    CHECK(got == std::vector<std::uint32_t>{0, 1, 2, 3, 4, 9, 8, 7, 6, 5});
+    std::uint32_t k = 99;
+    CHECK_FALSE(d.next(1, k));
+    CHECK(k == 99);
+    // three shares of 7: [0, 2), [2, 4), [4, 7); worker 1 takes 2, 3, then steals 6 from worker 2
+    detail::index_distributor e(7, 3);
+    const auto take = [&](unsigned w) {
+        std::uint32_t i = 0;
+        REQUIRE(e.next(w, i));
+        return i;
+    };
+    CHECK(take(1) == 2);
+    CHECK(take(1) == 3);
+    CHECK(take(1) == 6); // its share is empty: worker 2's back
+    CHECK(take(2) == 4);
+    CHECK(take(0) == 0);
+    CHECK(take(1) == 5); // victims in the order w + 1, w + 2, ...: worker 2 again, its last index
+    CHECK(take(2) == 1); // worker 2's share is empty: worker 0's back
+    CHECK_FALSE(e.next(0, k));
+    detail::index_distributor empty(0, 4);
+    CHECK_FALSE(empty.next(3, k));
+}
+
+TEST_CASE("index_distributor hands every index to exactly one of several racing workers", "[execution]") {
+    for (const unsigned parts : {1u, 2u, 3u, 8u})
+        for (const std::uint32_t n : {0u, 1u, 5u, 1000u, 65536u}) {
+            detail::index_distributor d(n, parts);
+            std::vector<std::atomic<int>> hits(n);
+            std::vector<std::size_t> taken(parts, 0);
+            detail::run_workers(parts, [&](unsigned w) {
+                for (std::uint32_t k; d.next(w, k);) {
+                    ++hits[k];
+                    ++taken[w];
+                    if (w == 0 && taken[w] % 64 == 0) std::this_thread::yield(); // let the others steal
+                }
+            });
+            std::size_t total = 0;
+            for (std::size_t t : taken) total += t;
+            CHECK(total == n);
+            for (std::uint32_t i = 0; i < n; ++i) REQUIRE(hits[i].load() == 1);
+        }
+}
+
 TEST_CASE("run_workers from inside a worker, and from two threads at once, runs every part once", "[execution]") {
     std::vector<std::atomic<int>> hits(4 * 3);
     detail::run_workers(4, [&](unsigned outer) { // the pool is busy: the inner calls start threads

@@ -56,7 +56,8 @@ struct sequential_execution {
 /// `threads` contiguous ranges; (2) every triangle's screen bounding box found (clip
 /// rejection, snapping and face culling exactly as the rasterizer does them) and the triangle
 /// binned into the `tile` x `tile`-pixel tiles the box touches, in submission order;
-/// (3) threads take tiles from a shared counter and draw each tile's triangles in submission
+/// (3) threads take tiles (each its own band of tile rows first, then what is left of the
+/// others') and draw each tile's triangles in submission
 /// order with the tile as scissor rectangle. Every pixel sees the same triangles in the same
 /// order with the same arithmetic as sequential_execution, so images are BIT-IDENTICAL.
 /// Rules (checked by the draw, invalid_parameter otherwise): 1 <= threads <= 1024,
@@ -455,12 +456,17 @@ void draw_tiled(unsigned threads, int tile, const Program& program, const Prepar
         for (std::size_t t = begin; t < end; ++t)
             each_tile(ranges[t], [&](std::size_t k) { binned[fill[k]++] = std::uint32_t(t); });
     });
-    // phase 3: workers take tiles
-    std::atomic<std::size_t> next{0};
+    // phase 3: workers take tiles, each from its own band of tile rows first. A tile's
+    // triangles, corners and varyings were binned, prepared and transformed by the thread
+    // that had their part of the mesh; on the Zen 5 benchmark machine the two threads sit on
+    // different L3 caches (a shared line's round trip: 340-500 ns), so tiles handed out in
+    // turn read half of that across: bands were 1.02x-1.07x faster at 2 threads
+    // (docs/speed.md, "Session 23")
     const unsigned workers = unsigned(std::min<std::size_t>(threads, tiles));
+    index_distributor next(std::uint32_t(tiles), workers);
     // an rgba8 target is drawn in tile stores however large (its colours exist only there)
     const bool stored = clear && (encoded || tile_store<C, P>::fits(grid, !target.depth.empty()));
-    run_workers(workers, [&](unsigned) {
+    run_workers(workers, [&](unsigned worker) {
         Program local = program;
         const std::unique_ptr<tile_store<C, P>> store(stored ? new tile_store<C, P>(grid, !target.depth.empty())
                                                              : nullptr);
@@ -478,9 +484,7 @@ void draw_tiled(unsigned threads, int tile, const Program& program, const Prepar
                 fill_run(clear_depth_row.get(), std::size_t(grid.size), clear->depth);
             }
         }
-        for (;;) {
-            const std::size_t k = next.fetch_add(1, std::memory_order_relaxed);
-            if (k >= tiles) break;
+        for (std::uint32_t k; next.next(worker, k);) {
             const bool empty = start[k] == start[k + 1];
             if (!clear && empty) continue;
             const int tx = int(k % std::size_t(grid.columns)), ty = int(k / std::size_t(grid.columns));
