@@ -1,4 +1,5 @@
 // Tests of renderer.hpp: analytic sphere under Phong shading, flat/Gouraud/Phong differences, depth, culling, policy instantiation.
+#include <illum/mesh_cleanup.hpp>
 #include <illum/renderer.hpp>
 
 #include <catch2/catch.hpp>
@@ -507,4 +508,45 @@ TEST_CASE("renderer: other colour types draw", "[renderer][policies]") {
 
 TEST_CASE("renderer: every overflow and viewer and math and interpolation and depth policy draws", "[renderer][policies]") {
     every_other_policy<rgb_f, phong_shading>(); // per-pixel lighting: every policy is on the pixel path
+}
+
+TEST_CASE("a sphere reordered for locality draws the same pixels as in its own order", "[renderer][mesh_cleanup]") {
+    // the front faces of a convex closed mesh never overlap (shared edges' pixels go to one
+    // triangle by the fill rule), so the drawing order cannot show: the images must be equal
+    const mesh sphere = unit_sphere(24, 48);
+    const mesh reordered = reorder_for_locality(sphere);
+    REQUIRE(reordered.indices != sphere.indices);
+    using C = rgb_f;
+    const auto lights = std::tuple{ambient_light<C>{C::gray_level(0.2f)},
+                                   directional_light<C>{glm::normalize(glm::vec3(1, 2, 3)), C::gray_level(0.9f)}};
+    const int size = 96;
+    const glm::mat4 model_view = glm::translate(glm::mat4(1), glm::vec3(0.1f, -0.2f, -3));
+    const glm::mat4 projection = glm::perspective(0.8f, 1.0f, 0.5f, 10.0f);
+    const auto draw = [&](auto& r, const mesh& m) {
+        r.options().view = {0, 0, size, size};
+        r.options().cull = cull_mode::back;
+        image<C> colour(size, size, C::zero());
+        image<float> depth(size, size, 1.0f);
+        r.draw({colour.view(), depth.view()}, m, material<C>::coefficients(0.3f, 0.6f, 0.4f, 20.0f), model_view,
+               projection);
+        return std::pair{colour, depth};
+    };
+    const auto same = [&](auto& r) {
+        const auto [c0, d0] = draw(r, sphere);
+        const auto [c1, d1] = draw(r, reordered);
+        int covered = 0, differing = 0;
+        for (int y = 0; y < size; ++y)
+            for (int x = 0; x < size; ++x) {
+                covered += d0(x, y) < 1.0f;
+                differing += !(c0(x, y) == c1(x, y)) || std::memcmp(&d0(x, y), &d1(x, y), sizeof(float)) != 0;
+            }
+        CHECK(covered > 2000); // the sphere's disc: about pi (0.42 * 96 / 2 / tan 0.4)^2 pixels
+        CHECK(differing == 0);
+    };
+    renderer<C, gouraud_shading, blinn_phong, decltype(lights)> gouraud(lights);
+    same(gouraud);
+    renderer<C, flat_shading<>, blinn_phong, decltype(lights)> flat(lights);
+    same(flat);
+    renderer<C, phong_shading, blinn_phong, decltype(lights)> phong(lights);
+    same(phong);
 }

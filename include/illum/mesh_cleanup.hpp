@@ -1,8 +1,11 @@
 // Mesh clean-up: welding vertices that coincide within an epsilon, dropping triangles that
-// collapsed to an edge or point, and removing vertices no triangle references.
+// collapsed to an edge or point, removing vertices no triangle references, and reordering a
+// mesh for memory locality.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -10,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
 
@@ -17,6 +21,79 @@
 #include "mesh.hpp"
 
 namespace illum {
+
+namespace detail {
+/// The 30-bit Morton (Z-order) code of cell (x, y, z), each in [0, 1024): their bits
+/// interleaved, x lowest.
+inline std::uint32_t morton3(std::uint32_t x, std::uint32_t y, std::uint32_t z) noexcept {
+    const auto spread = [](std::uint32_t v) { // bit i of v to bit 3i
+        v &= 0x3ffu;
+        v = (v | (v << 16)) & 0x030000ffu;
+        v = (v | (v << 8)) & 0x0300f00fu;
+        v = (v | (v << 4)) & 0x030c30c3u;
+        v = (v | (v << 2)) & 0x09249249u;
+        return v;
+    };
+    return spread(x) | spread(y) << 1 | spread(z) << 2;
+}
+} // namespace detail
+
+/// The same mesh in an order that keeps what is drawn together close in memory: triangles
+/// sorted by the Morton (Z-order) code of their centroid's cell in a 1024^3 grid over the
+/// positions' bounding box (a stable sort: triangles of one cell keep their order), then
+/// vertices renumbered in the order the sorted triangles first use them (vertices that no
+/// triangle uses are dropped, as by remove_unreferenced_vertices; normals follow their
+/// positions). Each triangle keeps its corners in order, so its winding and provoking vertex
+/// are unchanged. The tiled renderer's frames depend on this locality: a 200k-triangle sphere
+/// whose vertices and triangles were shuffled drew 1.6x-1.95x slower than in its row order
+/// (docs/speed.md, "Session 23"). Only the drawing order of the triangles changes, which a
+/// depth-tested draw of them shows only where two triangles reach a pixel at equal depth.
+/// Throws what mesh::validate() throws.
+inline mesh reorder_for_locality(const mesh& m) {
+    m.validate();
+    const std::size_t triangles = m.indices.size() / 3;
+    glm::vec3 lo(0.0f), hi(0.0f);
+    if (!m.positions.empty()) lo = hi = m.positions[0];
+    for (const glm::vec3& p : m.positions) {
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+    }
+    // cell of a centroid coordinate: in double, so neither the extent (up to 2 * FLT_MAX) nor
+    // the scaled offset overflows; a zero extent puts every triangle in cell 0 on that axis
+    const auto cell = [](double c, double low, double extent) {
+        if (!(extent > 0.0)) return std::uint32_t(0);
+        const double k = std::floor((c - low) / extent * 1024.0);
+        return std::uint32_t(std::clamp(k, 0.0, 1023.0));
+    };
+    const double ex = double(hi.x) - double(lo.x), ey = double(hi.y) - double(lo.y), ez = double(hi.z) - double(lo.z);
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> keyed(triangles); // (code, triangle)
+    for (std::size_t t = 0; t < triangles; ++t) {
+        double c[3] = {0.0, 0.0, 0.0};
+        for (int k = 0; k < 3; ++k) {
+            const glm::vec3& p = m.positions[m.indices[3 * t + std::size_t(k)]];
+            for (int a = 0; a < 3; ++a) c[a] += double(p[a]) / 3.0;
+        }
+        keyed[t] = {detail::morton3(cell(c[0], lo.x, ex), cell(c[1], lo.y, ey), cell(c[2], lo.z, ez)),
+                    std::uint32_t(t)};
+    }
+    std::stable_sort(keyed.begin(), keyed.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    constexpr std::uint32_t unused = std::numeric_limits<std::uint32_t>::max();
+    std::vector<std::uint32_t> remap(m.positions.size(), unused);
+    mesh result;
+    result.indices.reserve(m.indices.size());
+    for (const auto& [code, t] : keyed)
+        for (std::size_t k = 0; k < 3; ++k) {
+            const std::uint32_t v = m.indices[3 * std::size_t(t) + k];
+            if (remap[v] == unused) {
+                remap[v] = std::uint32_t(result.positions.size());
+                result.positions.push_back(m.positions[v]);
+                if (!m.normals.empty()) result.normals.push_back(m.normals[v]);
+            }
+            result.indices.push_back(remap[v]);
+        }
+    return result;
+}
 
 /// What welding compares.
 /// - `position_only`: vertices merge when their positions are within epsilon; the result has
