@@ -1,6 +1,5 @@
 // The process-wide pool of helper threads behind detail::run_workers (execution.hpp): threads
-// are started once and reused by every parallel phase of every tiled draw; and the
-// distribution of a draw's tiles among them (index_distributor).
+// are started once and reused by every parallel phase of every tiled draw.
 #pragma once
 
 #include <atomic>
@@ -145,54 +144,6 @@ private:
     const void* body_ = nullptr;
     void (*invoke_)(const void*, unsigned) = nullptr;
     std::vector<std::unique_ptr<slot>> slots_; // touched only by the thread holding busy_
-};
-
-/// Hands out the indices [0, n) to `parts` workers, each exactly once: worker w first takes
-/// its own contiguous share chunk-wise (the w-th of `parts` nearly equal ranges) front to
-/// back, then, when that is used up, single indices from the back of the other workers'
-/// shares. A worker so keeps to one region while there is work in it (for a draw's tiles in
-/// row-major order: a band of rows, whose triangles and vertices the same thread binned and
-/// transformed when the mesh is stored in screen order, as a sphere's rows are), and the
-/// last indices still go to whichever worker is free. Each share is one 64-bit atomic (front
-/// in the low half, back in the high half), taken from by compare-exchange; n < 2^32.
-class index_distributor {
-public:
-    index_distributor(std::uint32_t n, unsigned parts) : parts_(parts == 0 ? 1 : parts), shares_(new share[parts_]) {
-        for (unsigned w = 0; w < parts_; ++w) {
-            const std::uint64_t begin = std::uint64_t(n) * w / parts_, end = std::uint64_t(n) * (w + 1) / parts_;
-            shares_[w].range.store(begin | end << 32, std::memory_order_relaxed);
-        }
-    }
-
-    /// The next index for worker `w` (< parts): from its own share while it lasts, else from
-    /// another's back; false when every index has been handed out.
-    bool next(unsigned w, std::uint32_t& index) noexcept {
-        if (take(shares_[w].range, true, index)) return true;
-        for (unsigned v = 1; v < parts_; ++v)
-            if (take(shares_[(w + v) % parts_].range, false, index)) return true;
-        return false;
-    }
-
-private:
-    struct alignas(64) share { // one cache line each: owners' updates do not contend
-        std::atomic<std::uint64_t> range{0};
-    };
-
-    static bool take(std::atomic<std::uint64_t>& range, bool front_end, std::uint32_t& index) noexcept {
-        std::uint64_t now = range.load(std::memory_order_relaxed);
-        for (;;) {
-            const std::uint32_t front = std::uint32_t(now), back = std::uint32_t(now >> 32);
-            if (front >= back) return false;
-            const std::uint64_t taken = front_end ? now + 1 : now - (std::uint64_t(1) << 32);
-            if (range.compare_exchange_weak(now, taken, std::memory_order_relaxed)) {
-                index = front_end ? front : back - 1;
-                return true;
-            }
-        }
-    }
-
-    unsigned parts_;
-    std::unique_ptr<share[]> shares_;
 };
 
 } // namespace illum::detail
