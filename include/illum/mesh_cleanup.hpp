@@ -40,7 +40,7 @@ inline std::uint32_t morton3(std::uint32_t x, std::uint32_t y, std::uint32_t z) 
 
 /// The same mesh in an order that keeps what is drawn together close in memory: triangles
 /// sorted by the Morton (Z-order) code of their centroid's cell in a 1024^3 grid over the
-/// positions' bounding box (a stable sort: triangles of one cell keep their order), then
+/// positions' bounding box (triangles of one cell keep their order), then
 /// vertices renumbered in the order the sorted triangles first use them (vertices that no
 /// triangle uses are dropped, as by remove_unreferenced_vertices; normals follow their
 /// positions). Each triangle keeps its corners in order, so its winding and provoking vertex
@@ -76,8 +76,7 @@ inline mesh reorder_for_locality(const mesh& m) {
         keyed[t] = {detail::morton3(cell(c[0], lo.x, ex), cell(c[1], lo.y, ey), cell(c[2], lo.z, ez)),
                     std::uint32_t(t)};
     }
-    std::stable_sort(keyed.begin(), keyed.end(),
-                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::sort(keyed.begin(), keyed.end()); // by code, then triangle: stable in the codes
     constexpr std::uint32_t unused = std::numeric_limits<std::uint32_t>::max();
     std::vector<std::uint32_t> remap(m.positions.size(), unused);
     mesh result;
