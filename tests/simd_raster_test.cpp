@@ -1,6 +1,10 @@
 // Tests of simd_raster.hpp: simd_fragments renders the same images as scalar_fragments (bit-identical; built without FMA contraction) for every interpolator, light kind, viewer, math policy, depth and cull mode, sequentially and tiled.
 #include "simd_raster_common.hpp"
 
+#include <bit>
+#include <cstdint>
+#include <limits>
+
 using namespace simd_raster_support;
 
 namespace {
@@ -323,6 +327,28 @@ TEST_CASE("rgba8 lanes encode exactly as encode_rgba8: every rounding edge, NaN 
     STATIC_REQUIRE_FALSE(detail::rgba8_lanes_apply<rgba_f, keep_hdr, batch_f>); // alpha: per pixel
     STATIC_REQUIRE_FALSE(detail::rgba8_lanes_apply<rgb_d, keep_hdr, batch_f>);
     STATIC_REQUIRE(detail::rgba8_lanes_apply<rgb_f, clamp_overflow, batch_f>);
+}
+
+TEMPLATE_TEST_CASE("the lane depth clamp is for_each_fragment's: below, above, at the bounds, signed zeros, NaN kept",
+                   "[simd_raster]", batch_f, batch8, (stdx::fixed_size_simd<float, 5>)) {
+    using B = TestType;
+    constexpr float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+    const std::vector<float> z{-inf, -1.f, -0.f, 0.f, 1e-30f, 0.25f, 0.5f, 0.75f, 1.f, 1.5f, inf, nan, -1e-45f, 0.9999999f};
+    // ranges as raster.hpp's context makes them (lo <= hi): glDepthRange(0, 1), a narrow one,
+    // one collapsed to a point, and one from -0
+    const float ranges[][2] = {{0.f, 1.f}, {0.25f, 0.75f}, {0.5f, 0.5f}, {-0.f, 0.5f}};
+    int wrong = 0;
+    for (const auto& r : ranges)
+        for (std::size_t first = 0; first < z.size(); ++first) {
+            const B lanes([&](auto i) { return z[(first + i) % z.size()]; });
+            const B got = detail::clamp_depth_lanes(lanes, B(r[0]), B(r[1]));
+            for (std::size_t i = 0; i < B::size(); ++i) {
+                const float v = z[(first + i) % z.size()];
+                const float want = v < r[0] ? r[0] : (v > r[1] ? r[1] : v); // raster.hpp's scalar clamp
+                wrong += std::bit_cast<std::uint32_t>(float(got[i])) != std::bit_cast<std::uint32_t>(want);
+            }
+        }
+    CHECK(wrong == 0);
 }
 
 TEST_CASE("the rgba8 lane store writes exactly the passing lanes", "[simd_raster][rgba8]") {

@@ -245,8 +245,10 @@ TEMPLATE_TEST_CASE("select, max, min, abs, sqrt, positive_part act lane by lane 
     constexpr float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
     const std::vector<float> values{0.f, -0.f, 1.f, -1.f, 0.5f, -2.5f, 1e-40f, -1e-40f, 3e38f, inf, -inf, nan, 7.f, 0.25f, -0.125f, 2.f};
     auto pick = [&](std::size_t offset) { return B([&](auto k) { return values[(k + offset) % values.size()]; }); };
-    for (std::size_t offset = 0; offset < values.size(); ++offset) {
-        const B a = pick(offset), b = pick(offset + 5);
+    const std::size_t n = values.size();
+    for (std::size_t pair = 0; pair < n * (n - 1); ++pair) { // every ordered pair of values
+        const std::size_t offset = pair / (n - 1), apart = 1 + pair % (n - 1);
+        const B a = pick(offset), b = pick(offset + apart);
         const auto m = a < b;
         const B sel = illum::select(m, a, b), mx = illum::max(a, b), mn = illum::min(a, b), ab = illum::abs(a),
                 pp = illum::positive_part(a);
@@ -258,14 +260,37 @@ TEMPLATE_TEST_CASE("select, max, min, abs, sqrt, positive_part act lane by lane 
             CHECK(ulp_distance(ab[i], std::fabs(x)) == 0);
             CHECK(ulp_distance(pp[i], illum::positive_part(x)) == 0);
             CHECK(ulp_distance(sq[i], std::sqrt(std::fabs(x))) == 0);
-            if (!std::isnan(x) && !std::isnan(y)) { // NaN operands: max/min are unspecified for both
-                CHECK(float(mx[i]) == illum::max(x, y));
-                CHECK(float(mn[i]) == illum::min(x, y));
-            }
+            // the scalar rule bit for bit (a > b ? a : b, a < b ? a : b): a NaN in either
+            // operand, and equal zeros of either sign, give b (x86's max and min instructions
+            // for native batches, simd.hpp)
+            CHECK(std::bit_cast<std::uint32_t>(float(mx[i])) == std::bit_cast<std::uint32_t>(illum::max(x, y)));
+            CHECK(std::bit_cast<std::uint32_t>(float(mn[i])) == std::bit_cast<std::uint32_t>(illum::min(x, y)));
+            CHECK(std::bit_cast<std::uint32_t>(float(pp[i])) == std::bit_cast<std::uint32_t>(illum::positive_part(x)));
         }
     }
     // NaN lanes never leak through positive_part
     CHECK(illum::positive_part(B(nan))[0] == 0.f);
+}
+
+TEMPLATE_TEST_CASE("double batches: max, min, positive_part give the scalar rule's bits for every pair", "[simd]", batch_d,
+                   (stdx::fixed_size_simd<double, 4>)) {
+    using B = TestType;
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+    const std::vector<double> values{0.0, -0.0, 1.0, -1.0, 1e-310, -1e-310, 1e308, inf, -inf, nan, 0.5, -3.0};
+    const auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
+    for (std::size_t offset = 0; offset < values.size(); ++offset)
+        for (std::size_t apart = 1; apart < values.size(); ++apart) {
+            const B a([&](auto k) { return values[(k + offset) % values.size()]; });
+            const B b([&](auto k) { return values[(k + offset + apart) % values.size()]; });
+            const B mx = illum::max(a, b), mn = illum::min(a, b), pp = illum::positive_part(a);
+            for (std::size_t i = 0; i < lanes_v<B>; ++i) {
+                const double x = a[i], y = b[i];
+                INFO("a = " << x << " b = " << y);
+                CHECK(bits(mx[i]) == bits(illum::max(x, y)));
+                CHECK(bits(mn[i]) == bits(illum::min(x, y)));
+                CHECK(bits(pp[i]) == bits(illum::positive_part(x)));
+            }
+        }
 }
 
 TEMPLATE_TEST_CASE("load_lanes pads the tail with the last point; lane() reads one lane", "[simd]", batch_f,

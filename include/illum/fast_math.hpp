@@ -117,10 +117,10 @@ struct fast_pow_math {
         using layout = detail::ieee_layout<E>;
         using U = typename A::bits;
         const S log_x = log2(x);
-        // clamp with selects, not min/max: see simd.hpp on std::experimental::min under GCC 12
+        // clamped to [min_exponent, max_exponent], NaN kept: max(lo, min(hi, u)) is
+        // u < lo ? lo : (hi < u ? hi : u) (illum's max and min, qualified: see unit_clamp)
         const S unclamped = n * log_x;
-        const S y = select(unclamped < S(layout::min_exponent), S(layout::min_exponent),
-                           select(S(layout::max_exponent) < unclamped, S(layout::max_exponent), unclamped));
+        const S y = illum::max(S(layout::min_exponent), illum::min(S(layout::max_exponent), unclamped));
         // exp2(y)
         const S shifted = y + S(layout::round_magic);
         const S k = shifted - S(layout::round_magic);

@@ -38,14 +38,15 @@ struct exact_math {
 };
 
 namespace detail {
-/// x clamped to [0, 1], NaN to 0: the base of a power (MathPolicy::pow's domain). Written with
-/// select rather than min: with min here, GCC 12 -O3 gave wrong lanes for fixed_size_simd<float, 8>
-/// in simd_test (correct at -O2), apparently a code generation problem in std::experimental::min.
+/// x clamped to [0, 1], NaN to 0: the base of a power (MathPolicy::pow's domain).
+/// illum::min qualified: unqualified, argument-dependent lookup could pick
+/// std::experimental::min, which gave wrong lanes for fixed_size_simd<float, 8> at GCC 12 -O3
+/// in simd_test (correct at -O2). For native x86 batches it is the min instruction
+/// (simd.hpp), for other batches a select.
 template <class S>
 ILLUM_ALWAYS_INLINE constexpr S unit_clamp(const S& x) noexcept {
     using E = element_t<S>;
-    const S base = positive_part(x);
-    return select(base < S(E(1)), base, S(E(1)));
+    return illum::min(positive_part(x), S(E(1)));
 }
 } // namespace detail
 

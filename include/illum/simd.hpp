@@ -6,10 +6,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <experimental/simd>
-#if defined(__AVX512F__) || defined(__FMA__)
+#if defined(__SSE2__)
 #include <immintrin.h>
 #endif
 #include <span>
+#include <type_traits>
 
 #include <glm/vec3.hpp>
 
@@ -29,6 +30,49 @@ using batch_f = std::experimental::native_simd<float>;
 /// The native batch of doubles.
 using batch_d = std::experimental::native_simd<double>;
 
+namespace detail {
+/// x86's max and min instructions on a native batch (float or double, 128, 256 or 512 bits)
+/// where the target has them: maxps(a, b) is a > b ? a : b per lane and minps(a, b)
+/// a < b ? a : b, a NaN in either operand and equal zeros giving b, which is illum's scalar
+/// rule bit for bit. One instruction instead of a compare and a blend (with AVX-512 a compare
+/// into a mask register and a masked move: in-process A/B on Zen 5, Gouraud 20k into rgba8
+/// 1.07x with the rgba8 encoding's and the depth clamp's max and min taken this way,
+/// docs/speed.md "Session 25"). `Fallback` for other batches.
+template <bool Max, class Batch, class Fallback>
+ILLUM_ALWAYS_INLINE Batch native_max_min(const Batch& a, const Batch& b, Fallback fallback) noexcept {
+    using T = typename Batch::value_type;
+    constexpr std::size_t n = Batch::size();
+#if defined(__AVX512F__)
+    if constexpr (std::is_same_v<T, float> && n == 16 && requires { static_cast<__m512>(a); }) {
+        const __m512 x = static_cast<__m512>(a), y = static_cast<__m512>(b);
+        return Batch(Max ? _mm512_max_ps(x, y) : _mm512_min_ps(x, y));
+    } else if constexpr (std::is_same_v<T, double> && n == 8 && requires { static_cast<__m512d>(a); }) {
+        const __m512d x = static_cast<__m512d>(a), y = static_cast<__m512d>(b);
+        return Batch(Max ? _mm512_max_pd(x, y) : _mm512_min_pd(x, y));
+    } else
+#endif
+#if defined(__AVX__)
+    if constexpr (std::is_same_v<T, float> && n == 8 && requires { static_cast<__m256>(a); }) {
+        const __m256 x = static_cast<__m256>(a), y = static_cast<__m256>(b);
+        return Batch(Max ? _mm256_max_ps(x, y) : _mm256_min_ps(x, y));
+    } else if constexpr (std::is_same_v<T, double> && n == 4 && requires { static_cast<__m256d>(a); }) {
+        const __m256d x = static_cast<__m256d>(a), y = static_cast<__m256d>(b);
+        return Batch(Max ? _mm256_max_pd(x, y) : _mm256_min_pd(x, y));
+    } else
+#endif
+#if defined(__SSE2__)
+    if constexpr (std::is_same_v<T, float> && n == 4 && requires { static_cast<__m128>(a); }) {
+        const __m128 x = static_cast<__m128>(a), y = static_cast<__m128>(b);
+        return Batch(Max ? _mm_max_ps(x, y) : _mm_min_ps(x, y));
+    } else if constexpr (std::is_same_v<T, double> && n == 2 && requires { static_cast<__m128d>(a); }) {
+        const __m128d x = static_cast<__m128d>(a), y = static_cast<__m128d>(b);
+        return Batch(Max ? _mm_max_pd(x, y) : _mm_min_pd(x, y));
+    } else
+#endif
+        return fallback();
+}
+} // namespace detail
+
 /// std::experimental::simd<T, Abi> is a Scalar: comparisons give simd_mask<T, Abi>, and the
 /// lane-wise select / max / min / abs / sqrt / positive_part the kernels use are provided
 /// here (illum::select etc. forward to them, see scalar.hpp). positive_part maps NaN lanes
@@ -46,17 +90,22 @@ struct scalar_traits<std::experimental::simd<T, Abi>> {
         std::experimental::where(m, r) = a;
         return r;
     }
-    /// a > b ? a : b per lane, the scalar rule (NaN in a gives b). Written with a select:
-    /// std::experimental::min/max on fixed_size_simd<float, 8> gave wrong lanes at GCC 12
-    /// -O3 in tests/simd_test.cpp. Unqualified calls in illum:: may still pick
+    /// a > b ? a : b per lane, the scalar rule (a NaN in either gives b): the max instruction
+    /// on native x86 batches (detail::native_max_min), else a select (not
+    /// std::experimental::min/max: on fixed_size_simd<float, 8> they gave wrong lanes at GCC 12
+    /// -O3 in tests/simd_test.cpp). Unqualified calls in illum:: may still pick
     /// std::experimental::max/min by argument-dependent lookup (they are more specialised).
-    ILLUM_ALWAYS_INLINE static batch max(const batch& a, const batch& b) noexcept { return select(b < a, a, b); }
-    /// a < b ? a : b per lane (NaN in a gives b).
-    ILLUM_ALWAYS_INLINE static batch min(const batch& a, const batch& b) noexcept { return select(a < b, a, b); }
+    ILLUM_ALWAYS_INLINE static batch max(const batch& a, const batch& b) noexcept {
+        return detail::native_max_min<true>(a, b, [&] { return select(b < a, a, b); });
+    }
+    /// a < b ? a : b per lane (a NaN in either gives b).
+    ILLUM_ALWAYS_INLINE static batch min(const batch& a, const batch& b) noexcept {
+        return detail::native_max_min<false>(a, b, [&] { return select(a < b, a, b); });
+    }
     ILLUM_ALWAYS_INLINE static batch abs(const batch& a) noexcept { return std::experimental::abs(a); }
     ILLUM_ALWAYS_INLINE static batch sqrt(const batch& a) noexcept { return std::experimental::sqrt(a); }
     /// a where a > 0, else 0 (NaN lanes give 0).
-    ILLUM_ALWAYS_INLINE static batch positive_part(const batch& a) noexcept { return select(batch(T(0)) < a, a, batch(T(0))); }
+    ILLUM_ALWAYS_INLINE static batch positive_part(const batch& a) noexcept { return max(a, batch(T(0))); }
     /// Whether any lane of m is set (any_lane).
     ILLUM_ALWAYS_INLINE static bool any(const mask& m) noexcept { return std::experimental::any_of(m); }
     /// Whether every lane of m is set (all_lanes).

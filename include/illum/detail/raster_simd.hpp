@@ -52,26 +52,26 @@ inline constexpr bool rgba8_lanes_apply =
     };
 
 /// to_unorm8 in lanes, as 32-bit integers: v <= 0 and NaN -> 0, v >= 1 -> 255, else
-/// v * 255 + 0.5 truncated (the same comparisons and IEEE operations as the scalar). With
-/// AVX2 and 8 native lanes by max and min (A/B: Gouraud 20k into rgba8 1.02x faster than
-/// compares and blends): max(v, 0) is v > 0 ? v : 0, NaN -> 0; min(u, 1) is u < 1 ? u : 1.
+/// v * 255 + 0.5 truncated (the same comparisons and IEEE operations as the scalar): max(v, 0)
+/// is v > 0 ? v : 0 (NaN -> 0) and min(u, 1) is u < 1 ? u : 1, one instruction each on native
+/// x86 batches (illum::max and min, simd.hpp; with AVX2 8 lanes, A/B Gouraud 20k into rgba8 1.02x
+/// faster than compares and blends, with AVX-512 16 lanes 1.04x, docs/speed.md "Session 25").
 template <class B>
-ILLUM_ALWAYS_INLINE auto unorm8_of_lanes(B v) noexcept {
+ILLUM_ALWAYS_INLINE auto unorm8_of_lanes(const B& v) noexcept {
     namespace stdx = std::experimental;
     using I = stdx::rebind_simd_t<std::int32_t, B>;
-#if defined(__AVX2__)
-    if constexpr (B::size() == 8 && requires {
-                      static_cast<__m256>(v);
-                      I(__m256i{});
-                  }) {
-        const __m256 unit =
-            _mm256_min_ps(_mm256_max_ps(static_cast<__m256>(v), _mm256_setzero_ps()), _mm256_set1_ps(1.0f));
-        return I(_mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(unit, _mm256_set1_ps(255.0f)), _mm256_set1_ps(0.5f))));
-    }
-#endif
-    where(!(v > B(0.0f)), v) = B(0.0f);
-    where(!(v < B(1.0f)), v) = B(1.0f);
-    return stdx::static_simd_cast<I>(v * B(255.0f) + B(0.5f));
+    const B unit = illum::min(illum::max(v, B(0.0f)), B(1.0f));
+    return stdx::static_simd_cast<I>(unit * B(255.0f) + B(0.5f));
+}
+
+/// z clamped to [lo, hi] (lo <= hi) per lane with for_each_fragment's rule: z < lo -> lo,
+/// z > hi -> hi, NaN kept. As max(lo, min(hi, z)): min(hi, z) is hi < z ? hi : z and max(lo, t)
+/// lo > t ? lo : t, so a NaN z passes through both and a zero keeps its sign; one instruction
+/// each on native x86 batches instead of two compares and two blends (A/B with unorm8_of_lanes'
+/// max and min: Gouraud 20k into rgba8 1.07x, 200k 1.06x, flat 1.02x, docs/speed.md "Session 25").
+template <class B>
+ILLUM_ALWAYS_INLINE B clamp_depth_lanes(const B& z, const B& lo, const B& hi) noexcept {
+    return illum::max(lo, illum::min(hi, z));
 }
 
 /// How many leading channels of an N-channel colour encode_rgba8 reads: r, g, b (three), or
@@ -479,9 +479,7 @@ void walk_lanes(const raster_context& ctx, const triangle_walk& walk, const fixe
         auto pass = covered;
         if constexpr (HasDepth) {
             const B z = b[0] * z0 + b[1] * z1 + b[2] * z2;
-            B clamped = z;
-            where(z > depth_max, clamped) = depth_max;
-            where(z < depth_min, clamped) = depth_min;
+            const B clamped = clamp_depth_lanes(z, depth_min, depth_max);
             float* depth = target.depth.row(row) + column;
             // unless whole (see above), a masked load and store: lanes past the span neither
             // read nor write memory
