@@ -13,6 +13,8 @@
 #include <illum/overflow.hpp>
 #include <illum/simd.hpp>
 
+#include "require_invalid.hpp"
+
 using namespace illum;
 
 static_assert(OverflowPolicy<clamp_overflow, rgb<double>> && OverflowPolicy<divide_by_peak, gray<float>> &&
@@ -28,6 +30,24 @@ TEMPLATE_TEST_CASE("clamp_overflow: each channel to [0, maximum], NaN to 0", "[o
     CHECK(clamp_overflow{}.map(C{{nan, inf, -inf, T(1)}}) == C{{T(0), T(1), T(0), T(1)}});
     // a value inside the range is untouched, bit for bit
     CHECK(clamp_overflow{}.map(C{{T(0.123), T(0), T(1), T(0.999)}}) == C{{T(0.123), T(0), T(1), T(0.999)}});
+}
+
+TEST_CASE("clamp_overflow and divide_by_peak reject a maximum that is not finite and > 0", "[overflow][validation]") {
+    const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+    for (const float bad : {0.0f, -0.0f, -1.0f, nan, inf, -inf}) {
+        INFO("maximum = " << bad);
+        require_invalid([&] { (void)clamp_overflow{bad}; }, {"clamp_overflow", "maximum", "finite and > 0"});
+        require_invalid([&] { (void)divide_by_peak{bad}; }, {"divide_by_peak", "maximum", "finite and > 0"});
+        require_invalid([&] { (void)divide_by_peak{bad, true}; }, {"divide_by_peak", "maximum"});
+    }
+    // the defaults and any finite positive bound, the smallest denormal included
+    CHECK(clamp_overflow{}.maximum() == 1.0f);
+    CHECK(divide_by_peak{}.maximum() == 1.0f);
+    CHECK_FALSE(divide_by_peak{}.always());
+    CHECK(divide_by_peak{2.0f, true}.always());
+    CHECK(clamp_overflow{std::numeric_limits<float>::denorm_min()}.maximum() == std::numeric_limits<float>::denorm_min());
+    CHECK(clamp_overflow{std::numeric_limits<float>::max()}.maximum() == std::numeric_limits<float>::max());
+    static_assert(clamp_overflow{0.5f}.maximum() == 0.5f); // usable in constant expressions
 }
 
 TEMPLATE_TEST_CASE("keep_hdr keeps values above 1", "[overflow][hdr]", float, double) {

@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "color.hpp"
+#include "error.hpp"
 #include "image.hpp"
 #include "illumination.hpp"
 #include "light.hpp"
@@ -36,20 +37,28 @@ concept PerPixelOverflow = OverflowPolicy<P, C> && requires {
 };
 
 /// Clamp each lit channel to [0, maximum] and alpha (if any) to [0, 1] (OpenGL's clamp to
-/// [0,1]; NaN becomes 0).
-struct clamp_overflow {
+/// [0,1]; NaN becomes 0). `maximum` (default 1) must be finite and > 0: the constructor throws
+/// invalid_parameter otherwise (a NaN or negative maximum would make every lit pixel NaN or
+/// negative).
+class clamp_overflow {
+public:
     static constexpr bool per_pixel = true;
-    float maximum = 1;
+    constexpr clamp_overflow() noexcept = default;
+    constexpr explicit clamp_overflow(float maximum) : maximum_(maximum) {
+        detail::require(maximum > 0 && detail::is_finite(maximum), "clamp_overflow",
+                        "maximum must be finite and > 0");
+    }
+    constexpr float maximum() const noexcept { return maximum_; }
     template <Colour C>
     constexpr C map(C c) const noexcept {
         using T = typename C::value_type;
-        for (std::size_t i = 0; i < C::channels; ++i) c[i] = clamp(c[i], i < C::lit_channels ? T(maximum) : T(1));
+        for (std::size_t i = 0; i < C::channels; ++i) c[i] = clamp(c[i], i < C::lit_channels ? T(maximum_) : T(1));
         return c;
     }
     /// A lit channel (or a batch of them): c > 0 ? (c < maximum ? c : maximum) : 0.
     template <class S>
     ILLUM_ALWAYS_INLINE constexpr S map_lit(const S& c) const noexcept {
-        return clamp(c, S(element_t<S>(maximum)));
+        return clamp(c, S(element_t<S>(maximum_)));
     }
     template <Colour C>
     constexpr void resolve(image_view<C>) const noexcept {}
@@ -61,6 +70,7 @@ private:
         const S zero = S(element_t<S>(0));
         return select(zero < c, select(c < top, c, top), zero);
     }
+    float maximum_ = 1;
 };
 
 /// Keep HDR values as computed (for tone mapping or analysis downstream).
@@ -77,10 +87,17 @@ struct keep_hdr {
 /// Divide every pixel's lit channels by the frame's peak I (the largest lit channel of any
 /// pixel), so the brightest pixel becomes `maximum`. By default only when the peak exceeds
 /// `maximum` (a frame that does not overflow is left alone); `always` normalises any frame
-/// with a positive peak. Non-finite or negative values are first mapped to 0.
-struct divide_by_peak {
-    float maximum = 1;
-    bool always = false;
+/// with a positive peak. Non-finite or negative values are first mapped to 0. `maximum`
+/// (default 1) must be finite and > 0: the constructor throws invalid_parameter otherwise.
+class divide_by_peak {
+public:
+    constexpr divide_by_peak() noexcept = default;
+    constexpr explicit divide_by_peak(float maximum, bool always = false) : maximum_(maximum), always_(always) {
+        detail::require(maximum > 0 && detail::is_finite(maximum), "divide_by_peak",
+                        "maximum must be finite and > 0");
+    }
+    constexpr float maximum() const noexcept { return maximum_; }
+    constexpr bool always() const noexcept { return always_; }
     template <Colour C>
     constexpr C map(C c) const noexcept {
         for (std::size_t i = 0; i < C::channels; ++i) c[i] = map_lit(c[i]);
@@ -101,14 +118,18 @@ struct divide_by_peak {
             const T p = peak(c);
             top = p > top ? p : top;
         });
-        if (!(top > T(0)) || (!always && !(top > T(maximum)))) return;
+        if (!(top > T(0)) || (!always_ && !(top > T(maximum_)))) return;
         // (c / top) * maximum, not c * (maximum / top): c / top <= 1 exactly, so the brightest
         // channel ends at exactly `maximum` and none above it (and a denormal peak cannot make
         // the scale Inf).
         view.for_each([&](C& c) {
-            for (std::size_t i = 0; i < C::lit_channels; ++i) c[i] = c[i] / top * T(maximum);
+            for (std::size_t i = 0; i < C::lit_channels; ++i) c[i] = c[i] / top * T(maximum_);
         });
     }
+
+private:
+    float maximum_ = 1;
+    bool always_ = false;
 };
 
 static_assert(OverflowPolicy<clamp_overflow, rgb_f> && OverflowPolicy<keep_hdr, rgba_f> &&
