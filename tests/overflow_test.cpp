@@ -116,6 +116,28 @@ void check_lanes_match_map(const Overflow& overflow) {
     }
 }
 
+TEST_CASE("clamp_overflow's rule bit for bit: c > 0 ? (c < maximum ? c : maximum) : +0", "[overflow][clamp]") {
+    namespace stdx = std::experimental;
+    using B = stdx::native_simd<float>;
+    constexpr float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+    const std::vector<float> values{-1.0f, -0.0f, 0.0f, 1e-45f, 1e-40f, 0.25f, 0.8f, 0.8000001f, 1.0f, 1.5f,
+                                    std::numeric_limits<float>::max(), inf, -inf, nan, -nan, -1e-45f};
+    for (const float top : {1.0f, 0.8f, std::numeric_limits<float>::denorm_min(), std::numeric_limits<float>::max()}) {
+        const clamp_overflow clamp{top};
+        for (std::size_t first = 0; first < values.size(); ++first) {
+            const B c([&](auto i) { return values[(first + i) % values.size()]; });
+            const B lanes = clamp.map_lit(c);
+            for (std::size_t i = 0; i < B::size(); ++i) {
+                const float v = values[(first + i) % values.size()];
+                const float want = v > 0.0f ? (v < top ? v : top) : 0.0f; // +0 for NaN, -0 and below
+                INFO("maximum " << top << " value " << v);
+                CHECK(std::bit_cast<std::uint32_t>(float(lanes[i])) == std::bit_cast<std::uint32_t>(want));
+                CHECK(std::bit_cast<std::uint32_t>(clamp.map_lit(v)) == std::bit_cast<std::uint32_t>(want));
+            }
+        }
+    }
+}
+
 TEST_CASE("map_lit: the per-pixel policies' rule in lanes equals map() bit for bit", "[overflow][lanes]") {
     check_lanes_match_map(clamp_overflow{});
     check_lanes_match_map(clamp_overflow{0.8f});

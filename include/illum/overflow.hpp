@@ -64,11 +64,12 @@ public:
     constexpr void resolve(image_view<C>) const noexcept {}
 
 private:
-    /// [0, top], NaN -> 0, with the same comparisons for scalars and lanes.
+    /// [0, top] for top > 0, NaN -> 0, with the same rule for scalars and lanes:
+    /// min(max(c, 0), top) is c > 0 ? (c < top ? c : top) : 0 (max(c, 0) maps NaN and -0 to
+    /// +0, and min(+0, top) is +0), one max and one min instruction on native batches.
     template <class S>
     ILLUM_ALWAYS_INLINE static constexpr S clamp(const S& c, const S& top) noexcept {
-        const S zero = S(element_t<S>(0));
-        return select(zero < c, select(c < top, c, top), zero);
+        return illum::min(illum::max(c, S(element_t<S>(0))), top);
     }
     float maximum_ = 1;
 };
