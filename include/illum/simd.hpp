@@ -31,45 +31,61 @@ using batch_f = std::experimental::native_simd<float>;
 using batch_d = std::experimental::native_simd<double>;
 
 namespace detail {
+/// The x86 vector type of a native batch of T with N lanes where the target has it (__m512,
+/// __m256, __m128 and their double forms), else void.
+template <class T, std::size_t N>
+struct x86_vector {
+    using type = void;
+};
+#if defined(__AVX512F__)
+template <> struct x86_vector<float, 16> { using type = __m512; };
+template <> struct x86_vector<double, 8> { using type = __m512d; };
+#endif
+#if defined(__AVX__)
+template <> struct x86_vector<float, 8> { using type = __m256; };
+template <> struct x86_vector<double, 4> { using type = __m256d; };
+#endif
+#if defined(__SSE2__)
+template <> struct x86_vector<float, 4> { using type = __m128; };
+template <> struct x86_vector<double, 2> { using type = __m128d; };
+#endif
+#if defined(__AVX512F__)
+ILLUM_ALWAYS_INLINE __m512 x86_max(__m512 a, __m512 b) noexcept { return _mm512_max_ps(a, b); }
+ILLUM_ALWAYS_INLINE __m512 x86_min(__m512 a, __m512 b) noexcept { return _mm512_min_ps(a, b); }
+ILLUM_ALWAYS_INLINE __m512d x86_max(__m512d a, __m512d b) noexcept { return _mm512_max_pd(a, b); }
+ILLUM_ALWAYS_INLINE __m512d x86_min(__m512d a, __m512d b) noexcept { return _mm512_min_pd(a, b); }
+#endif
+#if defined(__AVX__)
+ILLUM_ALWAYS_INLINE __m256 x86_max(__m256 a, __m256 b) noexcept { return _mm256_max_ps(a, b); }
+ILLUM_ALWAYS_INLINE __m256 x86_min(__m256 a, __m256 b) noexcept { return _mm256_min_ps(a, b); }
+ILLUM_ALWAYS_INLINE __m256d x86_max(__m256d a, __m256d b) noexcept { return _mm256_max_pd(a, b); }
+ILLUM_ALWAYS_INLINE __m256d x86_min(__m256d a, __m256d b) noexcept { return _mm256_min_pd(a, b); }
+#endif
+#if defined(__SSE2__)
+ILLUM_ALWAYS_INLINE __m128 x86_max(__m128 a, __m128 b) noexcept { return _mm_max_ps(a, b); }
+ILLUM_ALWAYS_INLINE __m128 x86_min(__m128 a, __m128 b) noexcept { return _mm_min_ps(a, b); }
+ILLUM_ALWAYS_INLINE __m128d x86_max(__m128d a, __m128d b) noexcept { return _mm_max_pd(a, b); }
+ILLUM_ALWAYS_INLINE __m128d x86_min(__m128d a, __m128d b) noexcept { return _mm_min_pd(a, b); }
+#endif
+
 /// x86's max and min instructions on a native batch (float or double, 128, 256 or 512 bits)
 /// where the target has them: maxps(a, b) is a > b ? a : b per lane and minps(a, b)
 /// a < b ? a : b, a NaN in either operand and equal zeros giving b, which is illum's scalar
 /// rule bit for bit. One instruction instead of a compare and a blend (with AVX-512 a compare
 /// into a mask register and a masked move: in-process A/B on Zen 5, Gouraud 20k into rgba8
 /// 1.07x with the rgba8 encoding's and the depth clamp's max and min taken this way,
-/// docs/speed.md "Session 25"). `Fallback` for other batches.
+/// docs/speed.md "Session 25"). `fallback()` for other batches.
 template <bool Max, class Batch, class Fallback>
 ILLUM_ALWAYS_INLINE Batch native_max_min(const Batch& a, const Batch& b, Fallback fallback) noexcept {
-    using T = typename Batch::value_type;
-    constexpr std::size_t n = Batch::size();
-#if defined(__AVX512F__)
-    if constexpr (std::is_same_v<T, float> && n == 16 && requires { static_cast<__m512>(a); }) {
-        const __m512 x = static_cast<__m512>(a), y = static_cast<__m512>(b);
-        return Batch(Max ? _mm512_max_ps(x, y) : _mm512_min_ps(x, y));
-    } else if constexpr (std::is_same_v<T, double> && n == 8 && requires { static_cast<__m512d>(a); }) {
-        const __m512d x = static_cast<__m512d>(a), y = static_cast<__m512d>(b);
-        return Batch(Max ? _mm512_max_pd(x, y) : _mm512_min_pd(x, y));
-    } else
-#endif
-#if defined(__AVX__)
-    if constexpr (std::is_same_v<T, float> && n == 8 && requires { static_cast<__m256>(a); }) {
-        const __m256 x = static_cast<__m256>(a), y = static_cast<__m256>(b);
-        return Batch(Max ? _mm256_max_ps(x, y) : _mm256_min_ps(x, y));
-    } else if constexpr (std::is_same_v<T, double> && n == 4 && requires { static_cast<__m256d>(a); }) {
-        const __m256d x = static_cast<__m256d>(a), y = static_cast<__m256d>(b);
-        return Batch(Max ? _mm256_max_pd(x, y) : _mm256_min_pd(x, y));
-    } else
-#endif
-#if defined(__SSE2__)
-    if constexpr (std::is_same_v<T, float> && n == 4 && requires { static_cast<__m128>(a); }) {
-        const __m128 x = static_cast<__m128>(a), y = static_cast<__m128>(b);
-        return Batch(Max ? _mm_max_ps(x, y) : _mm_min_ps(x, y));
-    } else if constexpr (std::is_same_v<T, double> && n == 2 && requires { static_cast<__m128d>(a); }) {
-        const __m128d x = static_cast<__m128d>(a), y = static_cast<__m128d>(b);
-        return Batch(Max ? _mm_max_pd(x, y) : _mm_min_pd(x, y));
-    } else
-#endif
+    using V = typename x86_vector<typename Batch::value_type, Batch::size()>::type;
+    if constexpr (!std::is_void_v<V> && requires { static_cast<V>(a); }) {
+        if constexpr (Max)
+            return Batch(x86_max(static_cast<V>(a), static_cast<V>(b)));
+        else
+            return Batch(x86_min(static_cast<V>(a), static_cast<V>(b)));
+    } else {
         return fallback();
+    }
 }
 } // namespace detail
 
