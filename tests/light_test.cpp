@@ -43,6 +43,32 @@ TEST_CASE("attenuation: invalid coefficients throw naming them", "[light][attenu
     require_invalid([] { attenuation(0, 0, 0); }, {"not all be zero"});
     require_invalid([] { attenuation(0, -0.f, 0); }, {"not all be zero"});
     CHECK_NOTHROW(attenuation(0, 0, 1e-45f));
+    // OpenGL's rule (the GL facade): all three zero allowed, the factor is the floor's 1e30
+    const attenuation gl_zero = attenuation::allowing_all_zero(0, 0, 0);
+    CHECK(gl_zero(2.0) == Approx(1e30).epsilon(1e-6));
+    require_invalid([] { attenuation::allowing_all_zero(-1, 0, 0); }, {"attenuation", "constant (k0)"});
+    require_invalid([] { attenuation::allowing_all_zero(0, nan_f, 0); }, {"linear (k1)"});
+    require_invalid([] { attenuation::allowing_all_zero(0, 0, inf_f); }, {"quadratic (k2)"});
+}
+
+namespace {
+/// Whether an attenuation's coefficients can be written after its constructor checked them.
+template <class A>
+concept coefficients_writable = requires(A a) { a.constant = -1.0f; } || requires(A a) { a.linear = -1.0f; } ||
+                                requires(A a) { a.quadratic = -1.0f; };
+} // namespace
+
+TEST_CASE("attenuation: its checked coefficients cannot be changed afterwards", "[light][attenuation][errors]") {
+    // a writable k would reach point_light and spot_light unchecked (a NaN or negative factor,
+    // or k0 = k1 = k2 = 0 and the 1e-30 floor everywhere)
+    STATIC_REQUIRE_FALSE(coefficients_writable<attenuation>);
+    const attenuation att(1, 0.5f, 0.25f);
+    CHECK(att.constant() == 1.0f);
+    CHECK(att.linear() == 0.5f);
+    CHECK(att.quadratic() == 0.25f);
+    CHECK(attenuation{}.constant() == 1.0f);
+    CHECK(attenuation{}.linear() == 0.0f);
+    CHECK(attenuation{}.quadratic() == 0.0f);
 }
 
 TEMPLATE_TEST_CASE("ambient_light: I_a, validated", "[light][errors]", float, double) {
@@ -98,7 +124,7 @@ TEMPLATE_TEST_CASE("point_light: L = normalize(P_light - P), factor = attenuatio
     // No attenuation: factor exactly 1.
     CHECK(point_light<C>({0, 0, 9}, C::gray_level(1)).incident(glm::vec<3, T>(0)).factor == T(1));
     CHECK(l.position() == glm::vec3(1, 2, 2));
-    CHECK(l.falloff().linear == 0.5f);
+    CHECK(l.falloff().linear() == 0.5f);
 }
 
 TEMPLATE_TEST_CASE("point_light: invalid parameters throw", "[light][errors]", float, double) {

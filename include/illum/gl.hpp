@@ -1187,10 +1187,9 @@ private:
                 };
                 std::get<1>(set).emplace_back(glm::vec3(glm::normalize(toward)), scaled(a), scaled(d), scaled(s));
             } else {
-                attenuation att;
-                att.constant = l.constant_attenuation;
-                att.linear = l.linear_attenuation;
-                att.quadratic = l.quadratic_attenuation;
+                // lightf checked each k (finite, >= 0); GL allows all three zero
+                const attenuation att = attenuation::allowing_all_zero(l.constant_attenuation, l.linear_attenuation,
+                                                                       l.quadratic_attenuation);
                 std::get<2>(set).emplace_back(point, has_dir ? dir : glm::vec3(0, 0, -1), l.spot_cutoff, l.spot_exponent,
                                               a, d, s, att);
             }

@@ -29,19 +29,24 @@ struct incidence {
 /// not all zero. The denominator is floored at 1e-30 so a light at the shaded point with
 /// k0 = 0 gives a large finite factor, not Inf. A term k d or k d^2 that is NaN (k = 0 times
 /// an infinite distance, or a NaN distance) counts as 0, so an overflowing distance gives
-/// the limit 1/k0 (or 0 when k1 or k2 > 0), not the floor.
-struct attenuation {
-    float constant = 1, linear = 0, quadratic = 0;
-
+/// the limit 1/k0 (or 0 when k1 or k2 > 0), not the floor. The coefficients are read through
+/// constant(), linear() and quadratic(): once checked they cannot be changed.
+class attenuation {
+public:
     constexpr attenuation() = default;
-    constexpr attenuation(float k0, float k1, float k2) : constant(k0), linear(k1), quadratic(k2) {
-        detail::require_non_negative(k0, "attenuation", "constant (k0) must be finite and >= 0");
-        detail::require_non_negative(k1, "attenuation", "linear (k1) must be finite and >= 0");
-        detail::require_non_negative(k2, "attenuation", "quadratic (k2) must be finite and >= 0");
+    constexpr attenuation(float k0, float k1, float k2) : attenuation(k0, k1, k2, zero_allowed{}) {
         detail::require(k0 + k1 + k2 > 0, "attenuation", "k0, k1 and k2 must not all be zero");
     }
+    /// OpenGL's rule (glLight): each k finite and >= 0, all three zero allowed, where GL divides
+    /// by zero; here the factor is then the floor's 1e30 at every distance (the GL facade).
+    static constexpr attenuation allowing_all_zero(float k0, float k1, float k2) {
+        return attenuation(k0, k1, k2, zero_allowed{});
+    }
+    constexpr float constant() const noexcept { return constant_; }
+    constexpr float linear() const noexcept { return linear_; }
+    constexpr float quadratic() const noexcept { return quadratic_; }
     /// True when the factor is 1 everywhere (k0 = 1, k1 = k2 = 0).
-    constexpr bool is_none() const noexcept { return constant == 1 && linear == 0 && quadratic == 0; }
+    constexpr bool is_none() const noexcept { return constant_ == 1 && linear_ == 0 && quadratic_ == 0; }
 
     /// Not ILLUM_ALWAYS_INLINE: forced into point_light::incident as well, GCC 12 at -O3
     /// computed wrong lanes for fixed_size_simd<float, 8> at the default ISA (simd_test's
@@ -50,10 +55,19 @@ struct attenuation {
     template <class S>
     constexpr S operator()(S distance) const noexcept {
         using E = element_t<S>;
-        const S denom = S(E(constant)) + positive_part(S(E(linear)) * distance) +
-                        positive_part(S(E(quadratic)) * (distance * distance));
+        const S denom = S(E(constant_)) + positive_part(S(E(linear_)) * distance) +
+                        positive_part(S(E(quadratic_)) * (distance * distance));
         return S(E(1)) / max(denom, S(E(1e-30)));
     }
+
+private:
+    struct zero_allowed {};
+    constexpr attenuation(float k0, float k1, float k2, zero_allowed) : constant_(k0), linear_(k1), quadratic_(k2) {
+        detail::require_non_negative(k0, "attenuation", "constant (k0) must be finite and >= 0");
+        detail::require_non_negative(k1, "attenuation", "linear (k1) must be finite and >= 0");
+        detail::require_non_negative(k2, "attenuation", "quadratic (k2) must be finite and >= 0");
+    }
+    float constant_ = 1, linear_ = 0, quadratic_ = 0;
 };
 
 namespace detail {

@@ -142,7 +142,7 @@ namespace detail {
 template <class C>
 constexpr typename C::value_type max_attenuation(const attenuation& a) {
     using T = typename C::value_type;
-    return a.constant > 0 ? T(1) / T(a.constant) : std::numeric_limits<T>::infinity();
+    return a.constant() > 0 ? T(1) / T(a.constant()) : std::numeric_limits<T>::infinity();
 }
 
 template <class C, class L>

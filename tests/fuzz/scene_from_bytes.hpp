@@ -188,7 +188,7 @@ std::vector<long double> intensity_bound(const fuzz_scene<C>& scene) {
     };
     auto att_max = [](const attenuation& a) {
         const long double floor_inverse = 1.0L / (long double)float(1e-30);
-        return a.constant > 0 ? std::min(1.0L / (long double)a.constant, floor_inverse) : floor_inverse;
+        return a.constant() > 0 ? std::min(1.0L / (long double)a.constant(), floor_inverse) : floor_inverse;
     };
     for (std::size_t i = 0; i < C::lit_channels; ++i) bound[i] = m.emission()[i];
     for (const auto& l : scene.ambient_lights) term(l, 1.0L);
