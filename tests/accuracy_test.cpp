@@ -221,12 +221,16 @@ TEST_CASE("Gouraud and flat shading errors are within their interpolation bounds
     const peer::frame g = render<peer::illum_config<illum::gouraud_shading, float, illum::exact_math>>(s, t);
     const peer::error_stats eg = peer::compare(ref, g, &region);
     INFO("gouraud max HDR error " << eg.max_abs_hdr << ", bound " << gouraud_bound);
+    // pixels missing from a frame are not compared: each must cover the sphere
+    const double covered = 0.5 * double(width * height) * peer::covered_fraction_estimate(s, width, height);
+    CHECK(double(eg.compared) > covered);
     CHECK(eg.max_abs_hdr <= gouraud_bound);
     // Flat: the provoking vertex's normal is at most `facet` (+ displacement) from the true one.
     const double flat_bound = intensity_slope(s) * (facet + phong_normal_error(t));
     const peer::frame f = render<peer::illum_config<illum::flat_shading<>, float, illum::exact_math>>(s, t);
     const peer::error_stats ef = peer::compare(ref, f, &region);
     INFO("flat max HDR error " << ef.max_abs_hdr << ", bound " << flat_bound);
+    CHECK(double(ef.compared) > covered);
     CHECK(ef.max_abs_hdr <= flat_bound);
     // and the metric ranks them as the seed says: flat worse than Gouraud worse than Phong
     const peer::error_stats ep = peer::compare(ref, render<phong_float>(s, t), &region);
@@ -251,9 +255,12 @@ TEST_CASE("fast math policies add at most their documented error", "[accuracy][r
         ks_is = std::max(ks_is, sp);
         kd_id = std::max(kd_id, di);
     }
+    const double covered = 0.5 * double(width * height) * peer::covered_fraction_estimate(s, width, height);
     auto max_hdr = [&]<class Math>(Math) {
-        return peer::compare(ref, render<peer::illum_config<illum::phong_shading, float, Math>>(s, t), &region)
-            .max_abs_hdr;
+        const peer::error_stats e =
+            peer::compare(ref, render<peer::illum_config<illum::phong_shading, float, Math>>(s, t), &region);
+        CHECK(double(e.compared) > covered); // a frame missing its pixels is not compared
+        return e.max_abs_hdr;
     };
     // fast_pow_math: |pow error| <= 2e-6 (fast_math.hpp)
     CHECK(max_hdr(illum::fast_pow_math{}) <= base + ks_is * 2e-6);
@@ -280,6 +287,7 @@ TEST_CASE("scale 1e-4 .. 1e6 leaves float Phong within the unit-scene bound; off
         const double bound = intensity_slope(s) * phong_normal_error(t);
         const peer::error_stats e = peer::compare(ref, f, &region);
         INFO("scale " << k << ": max HDR error " << e.max_abs_hdr << ", bound " << bound);
+        CHECK(double(e.compared) > 0.5 * double(width * height) * peer::covered_fraction_estimate(s, width, height));
         CHECK(e.max_abs_hdr <= bound);
     }
     // 1e6 from the origin in float: positions quantised to ulp(1e6) = 1/16 on a radius-1 sphere,

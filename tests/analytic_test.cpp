@@ -28,10 +28,17 @@ TEST_CASE("sphere and plane intersections are exact", "[analytic]") {
     const auto t = s.hit({0, 0, 0}, {0, 0, -1});
     REQUIRE(t);
     CHECK(*t == 4.0);
-    // grazing ray tangent at x = 1
-    const glm::dvec3 dir = glm::normalize(glm::dvec3(1, 0, -5));
-    const auto tg = s.hit({0, 0, 0}, dir);
-    if (tg) CHECK(glm::length(glm::dvec3(0) + *tg * dir - s.centre) == Approx(1).epsilon(1e-6));
+    // grazing rays: at angle a off the axis the ray passes 5 sin a from the centre; the
+    // tangent is at sin a = 1/5. Just inside it hits at the near root 5 cos a - sqrt(1 - 25 sin^2 a)
+    // (a point of the sphere), just outside it misses.
+    const auto ray_at = [](double sin_a) { return glm::dvec3(sin_a, 0, -std::sqrt(1 - sin_a * sin_a)); };
+    const double inside = 0.2 - 1e-6;
+    const auto tg = s.hit({0, 0, 0}, ray_at(inside));
+    REQUIRE(tg);
+    const double near_root = 5 * std::sqrt(1 - inside * inside) - std::sqrt(1 - 25 * inside * inside);
+    CHECK(*tg == Approx(near_root).epsilon(1e-9));
+    CHECK(glm::length(*tg * ray_at(inside) - s.centre) == Approx(1).epsilon(1e-9));
+    CHECK_FALSE(s.hit({0, 0, 0}, ray_at(0.2 + 1e-6)));
     CHECK_FALSE(s.hit({0, 0, 0}, {0, 0, 1}));                // behind the eye
     CHECK(*sphere{{0, 0, 0}, 2}.hit({0, 0, 0}, {1, 0, 0}) == 2.0); // eye inside: far root
     const plane p{{0, -1, 0}, {0, 1, 0}};

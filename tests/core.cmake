@@ -1,5 +1,7 @@
-# Unit tests of the core headers (colour, half, material, light, reflection, illumination, overflow, image).
-foreach(t color_test half_test material_test light_test reflection_test illumination_test overflow_test image_test)
+# Unit tests of the core headers (colour, half, material, light, reflection, illumination, overflow, image,
+# and the building blocks: scalar rules, vectors, math policies, errors).
+foreach(t color_test half_test material_test light_test reflection_test illumination_test overflow_test image_test
+          scalar_test vec_test math_test error_test)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.cpp)
     illum_add_test(${t})
   endif()

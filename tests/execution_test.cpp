@@ -746,6 +746,12 @@ TEST_CASE("clear values are checked before any pixel is written", "[execution][c
                       Catch::Contains("clear depth must be in [0, 1]"));
     CHECK_NOTHROW(r.draw({colour.view(), {}}, m, material<C>{}, glm::mat4(1), glm::mat4(1),
                          clear_values<C>{C{{-3.0f, 1e30f, 0}}, 0.0f})); // HDR and negative colours are stored as given
+    // the corners lie outside the unit sphere's disc (NDC distance 1.33): the clear colour, bit for bit
+    for (const auto& [x, y] : {std::pair{0, 0}, std::pair{15, 0}, std::pair{0, 15}, std::pair{15, 15}}) {
+        INFO("pixel (" << x << ", " << y << ")");
+        CHECK(colour(x, y) == C{{-3.0f, 1e30f, 0}});
+    }
+    CHECK_FALSE(colour(8, 8) == C{{-3.0f, 1e30f, 0}}); // the sphere drawn over it
 }
 
 namespace {

@@ -164,8 +164,8 @@ TEST_CASE("Phong: a zero interpolated normal leaves only ambient and emission", 
     const surface_point<float> zero{{0, 0, -1}, {0, 0, 0}};
     const rgb_f got = phong_shading{}.fragment(shader, no_triangle_state{}, zero);
     // N = 0: no N.L, no specular (f_i = 0); the point light has no ambient part, so I is the
-    // constant term e + k_a I_a
-    const rgb_f expected = shader.constant_term();
+    // constant term e + k_a I_a = 0 + (0.2, 0.3, 0.4) * 0.25
+    const rgb_f expected{{0.2f * 0.25f, 0.3f * 0.25f, 0.4f * 0.25f}};
     for (std::size_t i = 0; i < 3; ++i) {
         CHECK(std::isfinite(got[i]));
         CHECK(got[i] == Approx(expected[i]).epsilon(1e-6));

@@ -1,6 +1,6 @@
 // A light list containing something that is not a light must not compile, and the compiler
 // must say which requirement failed.
-// expect: LightSet
+// expect: (satisfaction of [^ ]*LightSet<Lights>|does not satisfy 'LightSet')
 #include <illum/illum.hpp>
 
 int main() {

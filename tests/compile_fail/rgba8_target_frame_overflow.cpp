@@ -1,6 +1,6 @@
 // A clearing draw into 8-bit RGBA pixels needs a per-pixel overflow policy (divide_by_peak's
 // frame pass would come after the pixels are quantised): rejected, naming PerPixelOverflow.
-// expect: PerPixelOverflow<
+// expect: (satisfaction of [^ ]*PerPixelOverflow<Overflow, C>|'PerPixelOverflow<illum::divide_by_peak, [^']*' evaluated to false)
 #include <illum/renderer.hpp>
 
 #ifdef ILLUM_COMPILE_FAIL_CONTROL
