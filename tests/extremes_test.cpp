@@ -470,6 +470,39 @@ TEMPLATE_TEST_CASE("products k * I that overflow T give no NaN (Inf times a zero
     const C clamped = clamp_overflow{}.map(lit);
     REQUIRE(clamped[0] == T(1));
     REQUIRE(clamped[1] == T(0.25));
+    // every term is finite, their sum is not: it saturates at T's largest value, not +Inf
+    REQUIRE(lit[0] == std::numeric_limits<T>::max());
+    REQUIRE(lit[2] == std::numeric_limits<T>::max());
+}
+
+TEMPLATE_TEST_CASE("a colour past T's range saturates at its largest value: no Inf for interpolation or divide_by_peak",
+                   "[extremes][overflow]", float, double) {
+    using T = TestType;
+    using C = rgb<T>;
+    const T top = std::numeric_limits<T>::max();
+    // emission and ambient both at T's largest value: e + I_a k_a overflows
+    material<C> m(C::gray_level(1), C::gray_level(0), C::gray_level(0), T(0));
+    m.set_emission(C::gray_level(top));
+    const C bright = make_shader(m, std::tuple{ambient_light<C>{C::gray_level(top)}}, lambert{})(v3<T>(0), v3<T>(0, 0, 1));
+    for (std::size_t i = 0; i < 3; ++i) REQUIRE(bright[i] == top);
+    // a point light 1e-20 above the point with k2 = 1: the factor is the floor's 1e30, and
+    // 1e30 (I_a k_a + I_d k_d) = 1e30 * 1e9 * 0.7 = 7e38 is past float's range (not double's)
+    const point_light<C> close({0, 0, 1e-20f}, C::gray_level(T(1e9)), C::gray_level(T(1e9)), C::gray_level(0),
+                               attenuation(0, 0, 1));
+    const auto lit_material = material<C>::coefficients(T(0.2), T(0.5), T(0), T(0));
+    const C c = make_shader(lit_material, std::tuple{close}, lambert{})(v3<T>(0), v3<T>(0, 0, 1));
+    const double exact = 1e9 * 0.7 / double(float(1e-30));
+    for (std::size_t i = 0; i < 3; ++i) {
+        if constexpr (std::is_same_v<T, float>)
+            REQUIRE(c[i] == top);
+        else
+            REQUIRE(c[i] == Approx(exact).epsilon(1e-6));
+    }
+    // divide_by_peak maps the saturated channel to 1 (an infinite one counted as 0: black)
+    image<C> frame(2, 1, C::gray_level(T(0.5)));
+    frame(1, 0) = c;
+    divide_by_peak{}.resolve(frame.view());
+    REQUIRE(frame(1, 0)[0] == T(1));
 }
 
 TEST_CASE("directional_light accepts a tiny but non-zero direction", "[extremes][light]") {

@@ -271,9 +271,43 @@ TEST_CASE("begin/end misuse is INVALID_OPERATION", "[gl]") {
     CHECK(gl.get_error() == INVALID_OPERATION);
     gl.begin(TRIANGLES);
     gl.begin(TRIANGLES);
+    gl.end();
     CHECK(gl.get_error() == INVALID_OPERATION);
-    // state changes inside begin/end are refused and change nothing
-    // (GL 2.1 2.6.3 allows only vertex attributes, Material and a few others inside)
+    // state changes and queries inside begin/end are refused and change nothing (GL 2.1 2.6.3
+    // allows only vertex attributes, Material and a few others inside; glGetError too is an
+    // error there, recorded, and returns 0, as Mesa's)
+    float light[4] = {-2, -2, -2, -2}, material_value[4] = {-2, -2, -2, -2}, value[16] = {-2};
+    int integer = -2;
+    gl.begin(TRIANGLES);
+    CHECK(gl.get_error() == NO_ERROR);
+    gl.end();
+    CHECK(gl.get_error() == INVALID_OPERATION);
+    const std::vector<std::function<void()>> refused_queries = {
+        [&] { gl.get_lightfv(LIGHT0, DIFFUSE, light); },
+        [&] { gl.get_materialfv(FRONT, DIFFUSE, material_value); },
+        [&] { gl.get_integerv(SHADE_MODEL, &integer); },
+        [&] { gl.get_floatv(MODELVIEW_MATRIX, value); },
+        [&] { CHECK_FALSE(gl.is_enabled(LIGHT0)); }, // (LIGHT0 is off; a refused query says false)
+    };
+    for (std::size_t k = 0; k < refused_queries.size(); ++k) {
+        gl.begin(TRIANGLES);
+        refused_queries[k]();
+        gl.end();
+        INFO("query " << k);
+        CHECK(gl.get_error() == INVALID_OPERATION);
+    }
+    CHECK(light[0] == -2);
+    CHECK(material_value[0] == -2);
+    CHECK(integer == -2);
+    CHECK(value[0] == -2);
+    gl.enable(LIGHT0);
+    gl.begin(TRIANGLES);
+    CHECK_FALSE(gl.is_enabled(LIGHT0)); // refused: false though LIGHT0 is on
+    gl.end();
+    CHECK(gl.get_error() == INVALID_OPERATION);
+    CHECK(gl.is_enabled(LIGHT0));
+    gl.disable(LIGHT0);
+    gl.begin(TRIANGLES);
     const std::vector<std::function<void()>> refused = {
         [&] { gl.enable(LIGHTING); },
         [&] { gl.shade_model(FLAT); },
@@ -287,12 +321,14 @@ TEST_CASE("begin/end misuse is INVALID_OPERATION", "[gl]") {
         [&] { gl.color_pointer(3, FLOAT, 0, static_cast<const void*>(nullptr)); },
         [&] { gl.draw_arrays(TRIANGLES, 0, 3); },
     };
+    gl.end();
     for (std::size_t k = 0; k < refused.size(); ++k) {
+        gl.begin(TRIANGLES);
         refused[k]();
+        gl.end();
         INFO("call " << k);
         CHECK(gl.get_error() == INVALID_OPERATION);
     }
-    gl.end();
     CHECK(gl.get_error() == NO_ERROR);
     CHECK_FALSE(gl.is_enabled(LIGHTING));
     CHECK_FALSE(gl.is_enabled(COLOR_MATERIAL));
@@ -1223,7 +1259,44 @@ TEST_CASE("COLOR_MATERIAL with a non-finite current colour: no throw, no NaN pix
         const auto c = gl.pixel(8, 1);
         INFO("mode " << mode);
         for (int k = 0; k < 4; ++k) CHECK((c[std::size_t(k)] >= 0.f && c[std::size_t(k)] <= 1.f));
+        // the tracked term becomes (0, FLT_MAX, -FLT_MAX, 0). N = L = H = +z (LIGHT0 at
+        // infinity, white diffuse and specular, black ambient; the scene ambient 0.2; the default
+        // material a = 0.2, d = 0.8, s = 0, e = 0, n = 0). Red is
+        // e + 0.2 a + 0.8 (N.L = 1) d + s (N.H^0 = 1) with the tracked term's 0 in its place:
+        // emission 0.04 + 0.8, ambient 0 + 0.8, diffuse 0.04 + 0, specular 0.84 + 0, ambient and
+        // diffuse 0; green saturates to 1 and blue to 0; alpha is the diffuse alpha (NaN -> 0 when tracked)
+        const float red = mode == EMISSION ? 0.84f : mode == AMBIENT ? 0.8f : mode == DIFFUSE ? 0.04f : mode == SPECULAR ? 0.84f : 0.0f;
+        const bool tracks_diffuse = mode == DIFFUSE || mode == AMBIENT_AND_DIFFUSE;
+        CHECK(c[0] == Approx(red).margin(1e-6));
+        CHECK(c[1] == 1.f);
         CHECK(c[2] == 0.f); // -Inf in any tracked term drives blue to 0
+        CHECK(c[3] == (tracks_diffuse ? 0.f : 1.f));
         CHECK(gl.get_error() == NO_ERROR);
     }
+}
+
+TEST_CASE("smooth shading of one colour draws that colour exactly, as Mesa", "[gl][interpolation]") {
+    // the interpolated colour is kept within its corners' range (raster.hpp, varying_range):
+    // before, 68 of this triangle's 1458 pixels came out below 0.5 (0.49999997: 127 where Mesa
+    // has 128) and 29 above
+    context<> gl(64, 64);
+    gl.matrix_mode(PROJECTION);
+    gl.ortho(-1.2, 1.2, -1.2, 1.2, -10, 10);
+    gl.matrix_mode(MODELVIEW);
+    gl.color3f(0.5f, 0.9f, 0.5f);
+    gl.begin(TRIANGLES);
+    gl.vertex3f(-1, -1, 0);
+    gl.vertex3f(1, -1, 0);
+    gl.vertex3f(0, 1, 0);
+    gl.end();
+    int covered = 0, wrong = 0;
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x) {
+            const illum::rgba_f c = gl.colour_buffer()(x, y);
+            if (c[3] == 0) continue;
+            ++covered;
+            wrong += !(c == illum::rgba_f{{0.5f, 0.9f, 0.5f, 1.0f}});
+        }
+    CHECK(covered == 1458);
+    CHECK(wrong == 0);
 }

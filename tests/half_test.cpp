@@ -7,6 +7,8 @@
 #include <random>
 
 #include <illum/half.hpp>
+#include <illum/light.hpp>
+#include <illum/material.hpp>
 
 using illum::half;
 
@@ -146,4 +148,30 @@ TEST_CASE("half: rgb<half> stores colours at 6 bytes, arithmetic rounds each cha
     CHECK(float(sum[1]) == 3.f);
     CHECK(illum::rgb_h::zero()[0].bits == 0);
     CHECK(float(illum::rgba_h::gray_level(half(0.5f))[3]) == 1.f);
+}
+
+TEST_CASE("half: numeric_limits describes binary16, so materials and lights of rgb<half> are checked by value",
+          "[half][limits]") {
+    using namespace illum;
+    using L = std::numeric_limits<half>;
+    STATIC_REQUIRE(L::is_specialized);
+    CHECK(float(L::max()) == 65504.0f);
+    CHECK(float(L::lowest()) == -65504.0f);
+    CHECK(float(L::min()) == std::ldexp(1.0f, -14));
+    CHECK(float(L::denorm_min()) == std::ldexp(1.0f, -24));
+    CHECK(float(L::epsilon()) == std::ldexp(1.0f, -10));
+    CHECK(float(half(1.0f + std::ldexp(1.0f, -10))) - 1.0f == float(L::epsilon())); // 1 + eps is the next half
+    CHECK(float(L::round_error()) == 0.5f);
+    CHECK(std::isinf(float(L::infinity())));
+    CHECK(std::isnan(float(L::quiet_NaN())));
+    CHECK(std::isnan(float(L::signaling_NaN())));
+    CHECK(L::digits == 11);
+    CHECK(std::ldexp(1.0f, L::max_exponent - 1) * (2 - float(L::epsilon())) == 65504.0f);
+    CHECK(std::ldexp(1.0f, L::min_exponent - 1) == float(L::min()));
+    // before the specialisation max() was half(): 0.2 was "not finite"
+    CHECK_NOTHROW(material<rgb_h>(rgb_h::gray_level(0.2f), rgb_h::gray_level(0.8f), rgb_h::gray_level(0), half(0.0f)));
+    CHECK_NOTHROW(ambient_light<rgb_h>{rgb_h::gray_level(0.5f)});
+    CHECK_THROWS_AS(ambient_light<rgb_h>{rgb_h::gray_level(L::infinity())}, invalid_parameter);
+    CHECK_THROWS_AS(material<rgb_h>(rgb_h::gray_level(-0.5f), rgb_h::gray_level(0.8f), rgb_h::gray_level(0), half(0.0f)),
+                    invalid_parameter);
 }

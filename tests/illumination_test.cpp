@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 #include <cstring>
 #include <numbers>
 #include <span>
@@ -327,6 +328,24 @@ TEMPLATE_TEST_CASE("local vs infinite viewer", "[illumination][viewer]", float, 
     }
     STATIC_REQUIRE(local_viewer::local);
     STATIC_REQUIRE_FALSE(infinite_viewer::local);
+}
+
+TEST_CASE("viewers: the direction at infinity is normalised, and non-finite or zero input throws", "[illumination][viewer][errors]") {
+    using C = gray_f;
+    // Phong with the light and V along N: I = k_d + k_s; a half-length direction is the same V
+    const auto m = material<C>::coefficients(0, 0.5f, 0.5f, 8);
+    const auto lights = std::tuple{directional_light<C>{{0, 0, 1}, grey<C>(1)}};
+    const auto shade = [&](const infinite_viewer& v) { return make_shader(m, lights, phong{}, v)(glm::vec3(0), glm::vec3(0, 0, 1))[0]; };
+    CHECK(shade(infinite_viewer{}) == 1.0f);
+    CHECK(shade(infinite_viewer{{0, 0, 0.5f}}) == 1.0f);
+    CHECK(infinite_viewer{{0, 0, 0.5f}}.direction() == glm::vec3(0, 0, 1));
+    CHECK(infinite_viewer{{3, 0, 4}}.direction() == glm::vec3(0.6f, 0, 0.8f));
+    const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+    CHECK_THROWS_WITH(infinite_viewer(glm::vec3(nan, 0, 1)), Catch::Contains("infinite_viewer") && Catch::Contains("finite"));
+    CHECK_THROWS_WITH(infinite_viewer(glm::vec3(0, inf, 1)), Catch::Contains("infinite_viewer") && Catch::Contains("finite"));
+    CHECK_THROWS_WITH(infinite_viewer(glm::vec3(0)), Catch::Contains("infinite_viewer") && Catch::Contains("non-zero"));
+    CHECK_THROWS_WITH(local_viewer(glm::vec3(nan, 0, 0)), Catch::Contains("local_viewer") && Catch::Contains("finite"));
+    CHECK(local_viewer{{1, 2, 3}}.eye() == glm::vec3(1, 2, 3));
 }
 
 TEMPLATE_TEST_CASE("RGBA: the result's alpha is the material's diffuse alpha", "[illumination][alpha]", float, double) {

@@ -57,6 +57,12 @@ TEST_CASE("image_view: invalid geometry and out-of-range at() throw", "[image][v
     CHECK_THAT(message_of([&] { image_view<float>(buffer.data(), 4, 2, 3); }), Catch::Contains("stride"));
     CHECK_THAT(message_of([&] { image_view<float>(nullptr, 4, 2); }), Catch::Contains("null data"));
     CHECK_NOTHROW(image_view<float>(nullptr, 0, 5));
+    // a stride whose rows' extent overflows ptrdiff_t (row(y) would overflow computing it)
+    const std::ptrdiff_t limit = PTRDIFF_MAX / std::ptrdiff_t(sizeof(float));
+    CHECK_THAT(message_of([&] { image_view<float>(buffer.data(), 1, 3, PTRDIFF_MAX); }), Catch::Contains("extent"));
+    CHECK_THAT(message_of([&] { image_view<float>(buffer.data(), 1, 3, (limit - 1) / 2 + 1); }), Catch::Contains("extent"));
+    CHECK_NOTHROW(image_view<float>(buffer.data(), 1, 3, (limit - 1) / 2)); // the last offset is exactly limit - 1
+    CHECK_NOTHROW(image_view<float>(buffer.data(), 1, 1, PTRDIFF_MAX)); // one row: the stride is never applied
     CHECK(image_view<float>(nullptr, 0, 5).empty());
     const image_view<float> view(buffer.data(), 4, 3);
     CHECK_NOTHROW(view.at(3, 2));

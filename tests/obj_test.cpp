@@ -92,3 +92,22 @@ TEST_CASE("save_obj then load_obj gives back the same mesh exactly", "[obj]") {
     CHECK(back.indices == bare.indices);
     CHECK(back.normals == vertex_normals(bare));
 }
+
+TEST_CASE("an n-gon loads as n - 2 fan triangles up to 255 vertices; larger faces are an obj_error", "[obj]") {
+    // a convex n-gon on the unit circle in the z = 0 plane, counter-clockwise
+    const auto polygon = [](int n) {
+        std::string text;
+        for (int i = 0; i < n; ++i) {
+            const double a = 2 * 3.14159265358979323846 * i / n;
+            text += "v " + std::to_string(std::cos(a)) + " " + std::to_string(std::sin(a)) + " 0\n";
+        }
+        text += "f";
+        for (int i = 1; i <= n; ++i) text += " " + std::to_string(i);
+        return text + "\n";
+    };
+    const mesh m = parse_obj(polygon(255));
+    CHECK(m.triangle_count() == 253);
+    CHECK(m.positions.size() == 255);
+    CHECK_THROWS_AS(parse_obj(polygon(256)), obj_error);
+    CHECK_THROWS_WITH(parse_obj(polygon(300)), Catch::Contains("256 or more vertices"));
+}

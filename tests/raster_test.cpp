@@ -432,6 +432,56 @@ TEST_CASE("both interpolations give the vertex values exactly at the vertices", 
     }
 }
 
+TEST_CASE("an interpolated colour stays within its corners' range: one colour is drawn exactly",
+          "[raster][interpolation]") {
+    // The exact interpolant is a convex combination of the corners' values; the rounded weights
+    // do not sum to exactly 1, so without a bound a triangle of one colour c came out c(1 - e)
+    // at some pixels (0.5 -> 0.49999997, 127 instead of 128 in eight bits). Random triangles and
+    // 1/w, both interpolations: every covered pixel of a one-colour triangle is c bit for bit, and
+    // of a three-colour one within [min, max] of the corners, channel by channel.
+    constexpr int size = 64;
+    std::mt19937 rng(20261222);
+    std::uniform_real_distribution<float> coordinate(-1.2f, 1.2f), w_of(0.125f, 8.0f), value(0.0f, 1.0f);
+    int constant_pixels = 0, constant_wrong = 0, range_pixels = 0, range_wrong = 0;
+    const rgb_f sentinel = rgb_f::splat(-1);
+    for (int round = 0; round < 600; ++round) {
+        const bool constant = round % 2 == 0;
+        const rgb_f c{{value(rng), value(rng), value(rng)}};
+        clip_vertex<rgb_f> v[3];
+        for (auto& x : v) {
+            const float w = w_of(rng);
+            x = {{coordinate(rng) * w, coordinate(rng) * w, 0, w},
+                 constant ? c : rgb_f{{value(rng), value(rng), value(rng)}}};
+        }
+        image<rgb_f> img(size, size, sentinel);
+        const render_target<rgb_f> target{img.view(), {}};
+        if (round % 4 < 2)
+            draw_triangle<depth_less, perspective_correct>(value_program{}, full_view(size, size), v[0], v[1], v[2], 0,
+                                                           target, keep_hdr{});
+        else
+            draw_triangle<depth_less, screen_linear>(value_program{}, full_view(size, size), v[0], v[1], v[2], 0, target,
+                                                     keep_hdr{});
+        img.view().for_each([&](const rgb_f& p) {
+            if (p == sentinel) return;
+            if (constant) {
+                ++constant_pixels;
+                constant_wrong += !(p == c);
+                return;
+            }
+            ++range_pixels;
+            for (std::size_t i = 0; i < 3; ++i) {
+                const float lo = std::min({v[0].varying[i], v[1].varying[i], v[2].varying[i]});
+                const float hi = std::max({v[0].varying[i], v[1].varying[i], v[2].varying[i]});
+                range_wrong += !(p[i] >= lo && p[i] <= hi);
+            }
+        });
+    }
+    CHECK(constant_pixels > 50000);
+    CHECK(range_pixels > 50000);
+    CHECK(constant_wrong == 0);
+    CHECK(range_wrong == 0);
+}
+
 TEST_CASE("a vertex on a pixel centre the triangle covers gets its varying exactly, any triangle and 1/w",
           "[raster][interpolation]") {
     // At a vertex on a covered pixel centre the edge value weighting it is the triangle's whole
@@ -577,6 +627,27 @@ TEST_CASE("degenerate and hostile triangles write only inside the target", "[ras
                 }
                 INFO("size " << size << " viewport case " << view_case << " triangle " << k);
                 REQUIRE(g.guard_intact());
+                // the 1e7-pixel, 1e30 and FLT_MAX triangles contain the whole viewport: drawn
+                // alone, each covers exactly the viewport's pixels inside the target (at depth 0.5)
+                if (k >= 3 && k <= 5) {
+                    guarded alone(size, size == 0 ? 0 : size + 3, 4);
+                    draw_triangle(constant_program{}, o, cases[k][0], cases[k][1], cases[k][2], 2, alone.target());
+                    REQUIRE(alone.guard_intact());
+                    const render_target<gray_f> t = alone.target();
+                    int wrong = 0, drawn = 0;
+                    for (int y = 0; y < alone.height; ++y)
+                        for (int x = 0; x < alone.width; ++x) {
+                            const int window_row = alone.height - 1 - y;
+                            const bool in_view = x >= o.view.x && x < o.view.x + o.view.width &&
+                                                 window_row >= o.view.y && window_row < o.view.y + o.view.height;
+                            const bool written = t.colour(x, y)[0] == 0.5f && t.depth(x, y) == 0.5f;
+                            const bool untouched = t.colour(x, y)[0] == 0.0f && t.depth(x, y) == 1.0f;
+                            drawn += written;
+                            wrong += in_view ? !written : !untouched;
+                        }
+                    CHECK(wrong == 0);
+                    if (size == 37) CHECK(drawn >= 9 * 6); // the smallest viewport's pixels at least
+                }
             }
         }
     }
@@ -597,7 +668,6 @@ TEST_CASE("random hostile triangles never write outside target or viewport", "[r
     guarded g(29, 23, 3);
     raster_options o;
     o.view = {4, 3, 17, 12, 0.25f, 0.75f};
-    image<int> reference(29, 23, 0);
     for (int i = 0; i < 4000; ++i) {
         clip_vertex<gray_f> v[3];
         for (auto& x : v) x = cv(coordinate(), coordinate(), coordinate(), coordinate());
@@ -606,15 +676,22 @@ TEST_CASE("random hostile triangles never write outside target or viewport", "[r
     CHECK(g.guard_intact());
     // pixels outside the viewport rectangle (columns 4..20, window rows 3..14) are untouched
     const render_target<gray_f> t = g.target();
-    int outside_writes = 0;
+    int outside_writes = 0, drawn = 0;
     for (int y = 0; y < 23; ++y)
         for (int x = 0; x < 29; ++x) {
             const int window_row = 22 - y;
             const bool in_view = x >= 4 && x < 21 && window_row >= 3 && window_row < 15;
             if (!in_view) outside_writes += t.colour(x, y)[0] != 0.0f || t.depth(x, y) != 1.0f;
-            if (in_view) CHECK((t.depth(x, y) >= 0.25f && t.depth(x, y) <= 1.0f));
+            // inside: untouched (depth 1) or written at a depth within the range [0.25, 0.75]
+            if (in_view) {
+                const float d = t.depth(x, y);
+                CHECK((d == 1.0f || (d >= 0.25f && d <= 0.75f)));
+                CHECK((d == 1.0f) == (t.colour(x, y)[0] == 0.0f));
+                drawn += d != 1.0f;
+            }
         }
     CHECK(outside_writes == 0);
+    CHECK(drawn > 17 * 12 / 2); // of 4000 random triangles, many reach the viewport's pixels
 }
 
 TEST_CASE("1x1 and 0x0 targets", "[raster][robust]") {
@@ -645,6 +722,16 @@ TEST_CASE("bad parameters throw invalid_parameter at the door", "[raster][errors
     o = full_view(4, 4);
     o.view.depth_far = 1.5f;
     CHECK_THROWS_AS(draw_triangle(constant_program{}, o, a, b, c, 0, t), invalid_parameter);
+    // enumerations cast from integers outside their enumerators
+    o = full_view(4, 4);
+    o.cull = cull_mode(7);
+    CHECK_THROWS_WITH(draw_triangle(constant_program{}, o, a, b, c, 0, t), Catch::Contains("cull_mode"));
+    o = full_view(4, 4);
+    o.front_face = winding(5);
+    CHECK_THROWS_WITH(draw_triangle(constant_program{}, o, a, b, c, 0, t), Catch::Contains("winding"));
+    o = full_view(4, 4);
+    o.rule = edge_rule(-1);
+    CHECK_THROWS_WITH(draw_triangle(constant_program{}, o, a, b, c, 0, t), Catch::Contains("edge_rule"));
     o = full_view(4, 4);
     CHECK_THROWS_AS(draw_triangle(constant_program{}, o, a, b, c, 0, render_target<gray_f>{img.view(), small_depth.view()}),
                     invalid_parameter);

@@ -384,25 +384,89 @@ auto policy_lights() {
                       spot_light<C>{{0, 0, 2}, {0, 0, -1}, 30.0f, 2.0f, C::gray_level(0.5f)}};
 }
 
-/// Draws a small sphere with renderer<...> and checks every pixel is finite and in [0, 1]
-/// (or >= 0 for keep_hdr).
+const glm::mat4& policy_model_view() {
+    static const glm::mat4 m = glm::translate(glm::mat4(1), glm::vec3(0, 0, -3));
+    return m;
+}
+const glm::mat4& policy_projection() {
+    static const glm::mat4 m = glm::perspective(glm::radians(60.0f), 1.0f, 0.5f, 10.0f);
+    return m;
+}
+const mesh& policy_sphere() {
+    static const mesh sphere = unit_sphere(6, 8);
+    return sphere;
+}
+
+/// The pixels of the 12x12 frame the policy sphere covers (its depth written by a depth_less
+/// draw over a depth of 1): coverage depends on the geometry only, not on any shading policy.
+const std::vector<bool>& policy_coverage() {
+    static const std::vector<bool> covered = [] {
+        renderer<gray_f, flat_shading<>, lambert, decltype(policy_lights<gray_f>())> r(policy_lights<gray_f>());
+        r.options().view = {0, 0, 12, 12};
+        image<gray_f> colour(12, 12, gray_f::zero());
+        image<float> depth(12, 12, 1.0f);
+        r.draw({colour.view(), depth.view()}, policy_sphere(), material<gray_f>{}, policy_model_view(),
+               policy_projection());
+        std::vector<bool> c;
+        for (int y = 0; y < 12; ++y)
+            for (int x = 0; x < 12; ++x) c.push_back(depth(x, y) < 1.0f);
+        return c;
+    }();
+    return covered;
+}
+
+/// Draws a small sphere with renderer<...> (material: GL's default plus an emission of 0.25
+/// in every lit channel) into a colour cleared to zero, and checks what the policies imply:
+/// the depth test passes (depth cleared to 1, or to 0 for depth_greater / depth_gequal) at
+/// exactly the covered pixels, and there every lit channel is finite and >= 0.25 (the emission
+/// plus non-negative terms; cel_shading's quarter steps keep 0.25), <= 1 under clamp_overflow
+/// and divide_by_peak (which maps the frame's peak to 1), exactly 0.25 under the emissive model
+/// (no ambient, diffuse or specular term) unless divide_by_peak makes it 1; depth_never and
+/// depth_equal (nothing in the frame is at depth 1) draw nothing; every other pixel keeps the
+/// clear values.
 template <class C, class I, class M, class O = clamp_overflow, class V = infinite_viewer, class Math = exact_math,
           class SI = perspective_correct, class D = depth_less>
 void instantiate_and_draw() {
     using L = decltype(policy_lights<C>());
+    using T = typename C::value_type;
     renderer<C, I, M, L, O, V, Math, SI, D> r(policy_lights<C>());
     r.options().view = {0, 0, 12, 12};
+    constexpr bool greater = std::is_same_v<D, depth_greater> || std::is_same_v<D, depth_gequal>;
+    constexpr bool draws = !std::is_same_v<D, depth_never> && !std::is_same_v<D, depth_equal>;
+    const float clear_depth = greater ? 0.0f : 1.0f;
     image<C> colour(12, 12, C::zero());
-    image<float> depth(12, 12, 1.0f);
-    static const mesh sphere = unit_sphere(6, 8);
-    r.draw({colour.view(), depth.view()}, sphere, material<C>{}, glm::translate(glm::mat4(1), glm::vec3(0, 0, -3)),
-           glm::perspective(glm::radians(60.0f), 1.0f, 0.5f, 10.0f));
+    image<float> depth(12, 12, clear_depth);
+    material<C> m;
+    m.set_emission(C::gray_level(T(0.25)));
+    r.draw({colour.view(), depth.view()}, policy_sphere(), m, policy_model_view(), policy_projection());
     r.resolve({colour.view(), depth.view()});
-    bool ok = true;
-    colour.view().for_each([&](const C& c) {
-        for (std::size_t i = 0; i < C::channels; ++i) ok = ok && std::isfinite(double(c[i])) && c[i] >= 0;
-    });
-    CHECK(ok);
+    const std::vector<bool>& covered = policy_coverage();
+    int drawn = 0, wrong_coverage = 0, wrong_colour = 0, wrong_clear = 0;
+    for (int y = 0; y < 12; ++y)
+        for (int x = 0; x < 12; ++x) {
+            const bool written = depth(x, y) != clear_depth;
+            const bool expected = draws && covered[std::size_t(y * 12 + x)];
+            drawn += written;
+            wrong_coverage += written != expected;
+            const C& c = colour(x, y);
+            if (!written) {
+                for (std::size_t i = 0; i < C::channels; ++i) wrong_clear += c[i] != T(0);
+                continue;
+            }
+            for (std::size_t i = 0; i < C::lit_channels; ++i) {
+                const double v = double(c[i]);
+                bool ok = std::isfinite(v) && v >= 0;
+                if constexpr (!std::is_same_v<O, divide_by_peak>) ok = ok && v >= 0.25;
+                if constexpr (!std::is_same_v<O, keep_hdr>) ok = ok && v <= 1;
+                if constexpr (std::is_same_v<M, emissive>) ok = ok && v == (std::is_same_v<O, divide_by_peak> ? 1.0 : 0.25);
+                wrong_colour += !ok;
+            }
+        }
+    INFO(__PRETTY_FUNCTION__);
+    INFO("drawn " << drawn << " of " << std::count(covered.begin(), covered.end(), true) << " covered pixels");
+    CHECK(wrong_coverage == 0);
+    CHECK(wrong_colour == 0);
+    CHECK(wrong_clear == 0);
 }
 
 template <class C, class I>
@@ -494,6 +558,14 @@ static_assert(std::is_same_v<renderer<>, renderer<rgb_f, gouraud_shading, blinn_
 } // namespace
 
 TEST_CASE("renderer: every interpolator x reflection model draws (gray)", "[renderer][policies]") {
+    // the reference coverage: a disc of radius about 3.7 pixels about the centre (the unit
+    // sphere at distance 3 subtends asin(1/3); tan(19.47 deg) / tan(30 deg) of 6 pixels)
+    const std::vector<bool>& covered = policy_coverage();
+    const auto n = std::count(covered.begin(), covered.end(), true);
+    CHECK((n >= 30 && n <= 56));
+    CHECK(covered[6 * 12 + 6]);
+    CHECK(!covered[0]);
+    CHECK(!covered[11 * 12 + 11]);
     every_interpolator_and_model<gray_f>();
 }
 
@@ -549,4 +621,31 @@ TEST_CASE("a sphere reordered for locality draws the same pixels as in its own o
     same(flat);
     renderer<C, phong_shading, blinn_phong, decltype(lights)> phong(lights);
     same(phong);
+}
+
+TEST_CASE("normals depend on model_view's direction only: scales of 1e-13 and 1e13 shade as a scale of 1",
+          "[renderer][normals][extremes]") {
+    // model_view = scale(s) * translate and a projection that undoes s: the same clip positions
+    // (up to rounding), and the normal matrix (model_view's inverse transpose, normalised
+    // normals) the same directions. In float, scale(1e-13)'s determinant is 1e-39 and its inverse
+    // infinite; scale(1e13)'s determinant is +Inf.
+    using C = gray_f;
+    const auto lights = std::tuple{directional_light<C>{glm::vec3(0.3f, 0.4f, 1), C::gray_level(1)}};
+    renderer<C, gouraud_shading, lambert, decltype(lights)> r(lights);
+    r.options().view = {0, 0, 16, 16};
+    const mesh sphere = unit_sphere(12, 24);
+    const auto diffuse_only = material<C>::coefficients(0, 1, 0, 0);
+    const auto centre_pixel = [&](float s) {
+        image<C> colour(16, 16, C::zero());
+        image<float> depth(16, 16, 1.0f);
+        const glm::mat4 view = glm::translate(glm::scale(glm::mat4(1), glm::vec3(s)), glm::vec3(0, 0, -3));
+        const glm::mat4 projection = glm::scale(glm::perspective(glm::radians(60.0f), 1.0f, 0.5f, 10.0f), glm::vec3(1 / s));
+        r.draw({colour.view(), depth.view()}, sphere, diffuse_only, view, projection);
+        return colour(8, 8)[0];
+    };
+    const float one = centre_pixel(1);
+    REQUIRE(one > 0.5f); // lit: N.L about 0.9 at the centre
+    CHECK(centre_pixel(1e-13f) == Approx(one).epsilon(1e-5));
+    CHECK(centre_pixel(1e13f) == Approx(one).epsilon(1e-5));
+    CHECK(centre_pixel(0.5f) == one); // a power of two scales the normal matrix exactly
 }

@@ -119,6 +119,26 @@ TEST_CASE("midpoint subdivision onto a sphere builds the icosphere", "[subdivide
     CHECK(shifted.project({1, -8, 3}) == glm::dvec3(1, 1.5, 3));
     CHECK_THROWS_WITH(sphere_projection(glm::vec3(0), 0.0f), Catch::Contains("radius"));
     CHECK_THROWS_WITH(sphere_projection(glm::vec3(NAN), 1.0f), Catch::Contains("center"));
+    // a sphere reaching past float's range would put positions at +-Inf
+    CHECK_THROWS_WITH(sphere_projection(glm::vec3(2e38f, 0, 0), 3e38f), Catch::Contains("float's range"));
+    CHECK_NOTHROW(sphere_projection(glm::vec3(1e38f, 0, 0), 1e38f));
+}
+
+namespace {
+/// A user projection that sends every point past float's range.
+struct far_away {
+    static constexpr bool sets_normals = false;
+    glm::dvec3 project(const glm::dvec3& p) const noexcept { return p * 1e300; }
+    glm::dvec3 normal(const glm::dvec3&) const noexcept { return {0, 0, 1}; }
+};
+} // namespace
+
+TEST_CASE("a projection giving positions that are not finite in float is rejected", "[subdivide][errors]") {
+    static_assert(SubdivisionProjection<far_away>);
+    CHECK_THROWS_WITH(midpoint_subdivide(tetrahedron(), 1, far_away{}),
+                      Catch::Contains("midpoint_subdivide") && Catch::Contains("not finite"));
+    CHECK_THROWS_WITH(subdivide_silhouette(tetrahedron(), glm::vec3(0, 0, 5), 1, far_away{}),
+                      Catch::Contains("subdivide_silhouette") && Catch::Contains("not finite"));
 }
 
 TEST_CASE("subdivision checks its level count", "[subdivide]") {

@@ -185,6 +185,24 @@ struct gl_varying {
     friend constexpr gl_varying operator*(const gl_varying& a, float s) noexcept { return {{a.c[0] * s, a.c[1] * s}}; }
 };
 
+/// Both faces' colours kept within their corners' range, as a colour varying (raster.hpp).
+template <>
+struct varying_range<gl_varying> {
+    static constexpr bool applies = true;
+    static constexpr std::array<gl_varying, 2> of(const gl_varying& a, const gl_varying& b, const gl_varying& c) noexcept {
+        std::array<gl_varying, 2> r;
+        for (int face = 0; face < 2; ++face) {
+            const auto range = varying_range<rgba_f>::of(a.c[face], b.c[face], c.c[face]);
+            r[0].c[face] = range[0];
+            r[1].c[face] = range[1];
+        }
+        return r;
+    }
+    static constexpr void bound(gl_varying& v, const std::array<gl_varying, 2>& r) noexcept {
+        for (int face = 0; face < 2; ++face) varying_range<rgba_f>::bound(v.c[face], {r[0].c[face], r[1].c[face]});
+    }
+};
+
 /// The facade's raster program. Per triangle (setup): the face is chosen from the polygon's
 /// facing (two-sided lighting) and, when Flat, the colour of the provoking vertex is taken.
 /// Per fragment: the interpolated colour of that face, or the flat colour.
@@ -382,6 +400,7 @@ public:
 
     /// glGetError: the first error recorded since the last call (then cleared), or NO_ERROR.
     enum_type get_error() noexcept {
+        if (!outside_begin()) return NO_ERROR; // as Mesa: the error recorded, 0 returned
         const enum_type e = error_;
         error_ = NO_ERROR;
         return e;
@@ -397,6 +416,7 @@ public:
     /// glIsEnabled: the caps above, COLOR_MATERIAL and the client arrays VERTEX_ARRAY,
     /// NORMAL_ARRAY, COLOR_ARRAY (INVALID_ENUM and false for unknown caps).
     bool is_enabled(enum_type cap) {
+        if (!outside_begin()) return false;
         if (bool* flag = cap_flag(cap)) return *flag;
         record(INVALID_ENUM);
         return false;
@@ -465,6 +485,7 @@ public:
     }
     /// glGetLightfv: the stored (eye-space) values; 4, 3 or 1 floats written.
     void get_lightfv(enum_type light, enum_type pname, float* out) {
+        if (!outside_begin()) return;
         const detail::gl_light_state* l = light_at(light);
         if (!l) return record(INVALID_ENUM);
         auto put = [&](const float* v, int n) { for (int i = 0; i < n; ++i) out[i] = v[i]; };
@@ -579,6 +600,7 @@ public:
     }
     /// glGetMaterialfv: face FRONT or BACK.
     void get_materialfv(enum_type face, enum_type pname, float* out) {
+        if (!outside_begin()) return;
         if (face != FRONT && face != BACK) return record(INVALID_ENUM);
         const detail::gl_material_state& m = materials_[face == FRONT ? 0 : 1];
         auto put = [&](const float* v, int n) { for (int i = 0; i < n; ++i) out[i] = v[i]; };
@@ -920,6 +942,7 @@ public:
 
     /// glGetIntegerv for the integer state above (VIEWPORT writes 4 values).
     void get_integerv(enum_type pname, int* out) {
+        if (!outside_begin()) return;
         switch (pname) {
         case MAX_LIGHTS: *out = int(MaxLights); return;
         case SHADE_MODEL: *out = int(shade_model_); return;
@@ -946,6 +969,7 @@ public:
     /// glGetFloatv: MODELVIEW_MATRIX / PROJECTION_MATRIX (16, column-major), CURRENT_COLOR,
     /// COLOR_CLEAR_VALUE, LIGHT_MODEL_AMBIENT (4), CURRENT_NORMAL (3), DEPTH_CLEAR_VALUE (1).
     void get_floatv(enum_type pname, float* out) {
+        if (!outside_begin()) return;
         auto put = [&](const float* v, int n) { for (int i = 0; i < n; ++i) out[i] = v[i]; };
         switch (pname) {
         case MODELVIEW_MATRIX: return put(&modelview_.back()[0][0], 16);

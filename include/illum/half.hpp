@@ -136,3 +136,43 @@ using rgba_h = rgba<half>;
 static_assert(Colour<rgb_h> && sizeof(rgb_h) == 6);
 
 } // namespace illum
+
+/// IEEE binary16's limits, so generic code (the library's finiteness checks of materials and
+/// lights among it) sees half's range rather than an unspecialised numeric_limits' zeros.
+template <>
+class std::numeric_limits<illum::half> {
+public:
+    static constexpr bool is_specialized = true;
+    static constexpr bool is_signed = true;
+    static constexpr bool is_integer = false;
+    static constexpr bool is_exact = false;
+    static constexpr bool has_infinity = true;
+    static constexpr bool has_quiet_NaN = true;
+    static constexpr bool has_signaling_NaN = true;
+    static constexpr std::float_denorm_style has_denorm = std::denorm_present;
+    static constexpr bool has_denorm_loss = false;
+    static constexpr std::float_round_style round_style = std::round_to_nearest;
+    static constexpr bool is_iec559 = true;
+    static constexpr bool is_bounded = true;
+    static constexpr bool is_modulo = false;
+    static constexpr int digits = 11;
+    static constexpr int digits10 = 3;
+    static constexpr int max_digits10 = 5;
+    static constexpr int radix = 2;
+    static constexpr int min_exponent = -13;
+    static constexpr int min_exponent10 = -4;
+    static constexpr int max_exponent = 16;
+    static constexpr int max_exponent10 = 4;
+    static constexpr bool traps = false;
+    static constexpr bool tinyness_before = false;
+
+    static constexpr illum::half min() noexcept { return illum::half::min_normal(); }
+    static constexpr illum::half lowest() noexcept { return illum::half::from_bits(0xfbffu); }
+    static constexpr illum::half max() noexcept { return illum::half::max(); }
+    static constexpr illum::half epsilon() noexcept { return illum::half::from_bits(0x1400u); }     // 2^-10
+    static constexpr illum::half round_error() noexcept { return illum::half::from_bits(0x3800u); } // 0.5
+    static constexpr illum::half infinity() noexcept { return illum::half::infinity(); }
+    static constexpr illum::half quiet_NaN() noexcept { return illum::half::from_bits(0x7e00u); }
+    static constexpr illum::half signaling_NaN() noexcept { return illum::half::from_bits(0x7d00u); }
+    static constexpr illum::half denorm_min() noexcept { return illum::half::denorm_min(); }
+};

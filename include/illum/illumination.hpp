@@ -28,31 +28,50 @@ namespace illum {
 // ---------------------------------------------------------------- viewers
 
 /// Viewer at infinity (OpenGL's default, LOCAL_VIEWER false): V is constant, (0,0,1) in eye
-/// space unless given.
-struct infinite_viewer {
+/// space unless given (any finite non-zero direction, normalised here).
+class infinite_viewer {
+public:
     static constexpr bool local = false;
-    glm::vec3 direction{0, 0, 1};
+
+    constexpr infinite_viewer() = default;
+    infinite_viewer(const glm::vec3& direction) {
+        detail::check_point(direction, "infinite_viewer", "direction must be finite");
+        detail::require(glm::dvec3(direction) != glm::dvec3(0), "infinite_viewer", "direction must have non-zero length");
+        direction_ = glm::vec3(glm::normalize(glm::dvec3(direction)));
+    }
+    /// The unit view vector V.
+    constexpr const glm::vec3& direction() const noexcept { return direction_; }
 
     template <class V, class Math>
     constexpr V view_vector(const V&, const Math&) const noexcept {
         using S = scalar_of<V>;
         using E = element_t<S>;
-        return V(S(E(direction.x)), S(E(direction.y)), S(E(direction.z)));
+        return V(S(E(direction_.x)), S(E(direction_.y)), S(E(direction_.z)));
     }
+
+private:
+    glm::vec3 direction_{0, 0, 1};
 };
 
 /// Local viewer at `eye` (OpenGL's LOCAL_VIEWER true: the eye at the eye-space origin):
-/// V = normalize(eye - P) per shaded point.
-struct local_viewer {
+/// V = normalize(eye - P) per shaded point; `eye` must be finite.
+class local_viewer {
+public:
     static constexpr bool local = true;
-    glm::vec3 eye{0, 0, 0};
+
+    constexpr local_viewer() = default;
+    local_viewer(const glm::vec3& eye) : eye_(eye) { detail::check_point(eye, "local_viewer", "eye must be finite"); }
+    constexpr const glm::vec3& eye() const noexcept { return eye_; }
 
     template <class V, class Math>
     constexpr V view_vector(const V& p, const Math& math) const noexcept {
         using S = scalar_of<V>;
         using E = element_t<S>;
-        return safe_normalize(V(S(E(eye.x)), S(E(eye.y)), S(E(eye.z))) - p, math);
+        return safe_normalize(V(S(E(eye_.x)), S(E(eye_.y)), S(E(eye_.z))) - p, math);
     }
+
+private:
+    glm::vec3 eye_{0, 0, 0};
 };
 
 /// A viewer provides the unit view vector V (surface to eye) at a point.
@@ -216,11 +235,19 @@ public:
         return out;
     }
 
-    /// I at P with unit normal N (primary + secondary).
+    /// I at P with unit normal N (primary + secondary), each lit channel at most the largest
+    /// finite value: every term is finite (finite_product, the capped attenuation) but their sum
+    /// can pass it (intensities near FLT_MAX, a point light 1e-20 from the surface), and an
+    /// infinite colour would turn into NaN where interpolation weights it by 0, into black under
+    /// divide_by_peak. A NaN stays NaN (min(largest, x) keeps x when the comparison fails).
     template <class V>
     rebind_color_t<C, scalar_of<V>> operator()(const V& position, const V& normal) const noexcept {
+        using S = scalar_of<V>;
+        using E = element_t<S>;
         auto parts = shade_parts(position, normal);
         auto sum = parts.primary + parts.secondary;
+        const S largest(std::numeric_limits<E>::max());
+        for (std::size_t i = 0; i < C::lit_channels; ++i) sum[i] = illum::min(largest, sum[i]);
         if constexpr (C::has_alpha) sum[C::channels - 1] = parts.primary[C::channels - 1];
         return sum;
     }

@@ -25,6 +25,10 @@ public:
         : data_(data), width_(width), height_(height), stride_(stride) {
         detail::require(width >= 0 && height >= 0, "image_view", "width and height must be >= 0");
         detail::require(stride >= width, "image_view", "stride must be >= width");
+        // the last pixel's offset (height - 1) * stride + width - 1, in bytes, must be a ptrdiff_t
+        constexpr std::ptrdiff_t limit = PTRDIFF_MAX / std::ptrdiff_t(sizeof(P));
+        detail::require(height <= 1 || stride <= (limit - width) / (height - 1), "image_view",
+                        "the rows' extent (height - 1) * stride + width overflows the address range");
         detail::require(data != nullptr || width == 0 || height == 0, "image_view", "null data for a non-empty view");
     }
     constexpr image_view(P* data, int width, int height) : image_view(data, width, height, width) {}

@@ -233,6 +233,13 @@ inline void validate_options(const raster_options& o, int target_width, int targ
     require(v.depth_near >= 0 && v.depth_near <= 1 && v.depth_far >= 0 && v.depth_far <= 1, where,
             "depth_near and depth_far must be in [0, 1]");
     require(o.subpixel_bits >= 1 && o.subpixel_bits <= 8, where, "subpixel_bits must be in [1, 8]");
+    // enumerations cast from out-of-range integers would otherwise pick a rule silently
+    require(o.cull == cull_mode::none || o.cull == cull_mode::back || o.cull == cull_mode::front ||
+                o.cull == cull_mode::front_and_back,
+            where, "cull must be a cull_mode enumerator");
+    require(o.front_face == winding::ccw || o.front_face == winding::cw, where, "front_face must be a winding enumerator");
+    require(o.rule == edge_rule::top_left || o.rule == edge_rule::bottom_left, where,
+            "rule must be an edge_rule enumerator");
     require(target_width <= max_target_extent && target_height <= max_target_extent, where,
             "render target width and height must be <= 2^20");
 }
@@ -555,6 +562,34 @@ inline triangle_walk make_triangle_walk(const raster_context& ctx, const fixed_t
     return w;
 }
 
+/// Whether and how an interpolated varying V is kept within its three corners' range,
+/// component by component: the exact interpolant, a convex combination, is, but the rounded
+/// weights do not sum to exactly 1 (a triangle of one colour 0.5 came out 0.49999997 at some
+/// pixels, 127 instead of 128 in eight bits). `of(v0, v1, v2)` gives {lowest, highest} once a
+/// triangle, `bound(v, range)` sets v = max(min(v, highest), lowest): a rounded value moves only
+/// towards the exact one, a vertex's own value stays exact, one colour is drawn exactly, and a
+/// NaN becomes `highest`. For colours (here) and the GL facade's two-sided colours (gl.hpp);
+/// other varyings (Phong's position and normal) are used as interpolated.
+template <class V>
+struct varying_range {
+    static constexpr bool applies = false;
+};
+template <Colour V>
+struct varying_range<V> {
+    static constexpr bool applies = true;
+    static constexpr std::array<V, 2> of(const V& a, const V& b, const V& c) noexcept {
+        std::array<V, 2> r{a, a};
+        for (std::size_t i = 0; i < V::channels; ++i) {
+            r[0][i] = illum::min(illum::min(a[i], b[i]), c[i]);
+            r[1][i] = illum::max(illum::max(a[i], b[i]), c[i]);
+        }
+        return r;
+    }
+    static constexpr void bound(V& v, const std::array<V, 2>& r) noexcept {
+        for (std::size_t i = 0; i < V::channels; ++i) v[i] = illum::max(illum::min(v[i], r[1][i]), r[0][i]);
+    }
+};
+
 /// Walks one snapped triangle: the hot loop. Edge functions are exact 64-bit integers
 /// stepped per pixel; a centre on an edge is inside only when the rule owns that edge. Each
 /// covered pixel that passes the depth test (which writes its depth) is handed to
@@ -570,6 +605,18 @@ void for_each_fragment(const raster_context& ctx, const fixed_triangle& tri, con
     const V& v0 = *vars[tri.slot[0]];
     const V& v1 = *vars[tri.slot[1]];
     const V& v2 = *vars[tri.slot[2]];
+    // a colour varying stays within its corners' range, channel by channel (varying_range)
+    [[maybe_unused]] const auto range = [&] {
+        if constexpr (varying_range<V>::applies)
+            return varying_range<V>::of(v0, v1, v2);
+        else
+            return 0;
+    }();
+    const auto interpolated = [&](const std::array<float, 3>& w) {
+        V v = v0 * w[0] + v1 * w[1] + v2 * w[2];
+        if constexpr (varying_range<V>::applies) varying_range<V>::bound(v, range);
+        return v;
+    };
     const float z0 = walk.z[0], z1 = walk.z[1], z2 = walk.z[2];
     const float depth_min = ctx.depth_min, depth_max = ctx.depth_max;
     const std::int64_t bias[3] = {walk.bias[0], walk.bias[1], walk.bias[2]};
@@ -592,7 +639,7 @@ void for_each_fragment(const raster_context& ctx, const fixed_triangle& tri, con
                 depth_row[column] = z;
             }
             const std::array<float, 3> w = Interp::weights(b, inv_w);
-            emit(colour_row + column, v0 * w[0] + v1 * w[1] + v2 * w[2]);
+            emit(colour_row + column, interpolated(w));
         }
     }
 }

@@ -1,6 +1,7 @@
 // renderer<...>: one class template over every policy (colour, shading model, reflection model, lights, overflow, viewer, math, interpolation, depth test) that draws meshes into render targets.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -203,10 +204,23 @@ private:
                         "this shading model needs one normal per position (mesh.normals is empty)");
         detail::require(detail::finite_matrix(model_view) && detail::finite_matrix(projection), "renderer::draw",
                         "model_view and projection must be finite");
-        const glm::mat3 upper(model_view);
-        const float det = glm::determinant(upper);
-        detail::require(det != 0 && detail::is_finite(det), "renderer::draw",
+        // normals use the inverse transpose of model_view's upper 3x3, of which only the direction
+        // counts (they are normalised): computed in double and scaled by a power of two to a
+        // largest entry in [0.5, 1), so a scale of 1e-13 (determinant 1e-39 in float, its float
+        // inverse infinite) or 1e13 (determinant +Inf in float) shades as a scale of 1
+        const glm::dmat3 upper{glm::mat3(model_view)};
+        const double det = glm::determinant(upper);
+        detail::require(det != 0 && std::isfinite(det), "renderer::draw",
                         "model_view's upper 3x3 must be invertible (normals use its inverse transpose)");
+        glm::dmat3 inverse_transpose = glm::transpose(glm::inverse(upper));
+        double largest = 0;
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) largest = std::max(largest, std::abs(inverse_transpose[i][j]));
+        detail::require(largest > 0 && std::isfinite(largest), "renderer::draw",
+                        "model_view's upper 3x3 must be invertible (normals use its inverse transpose)");
+        int exponent = 0;
+        (void)std::frexp(largest, &exponent);
+        inverse_transpose *= std::ldexp(1.0, -exponent);
         detail::validate_options(options_, target.colour.width(), target.colour.height(), "renderer::draw");
         detail::validate_target(target, "renderer::draw");
         detail::validate_execution(execution_, "renderer::draw");
@@ -217,7 +231,7 @@ private:
         }
 
         const shader_type shader = make_shader(mat, lights_, model_, viewer_, math_);
-        const glm::mat3 normal_matrix = glm::transpose(glm::inverse(upper));
+        const glm::mat3 normal_matrix(inverse_transpose);
 
         const std::size_t n = m.positions.size();
         // every element is written by the vertex stage below, so not value-initialised: zeroing

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <concepts>
 #include <cstdint>
+#include <limits>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -52,6 +53,10 @@ public:
                         "sphere_projection", "center must be finite");
         detail::require(detail::is_finite(radius_) && radius_ > 0.0f, "sphere_projection",
                         "radius must be finite and > 0");
+        // every point of the sphere within float's range (its positions are stored as float)
+        const double reach = std::max({std::abs(center.x), std::abs(center.y), std::abs(center.z)}) + radius;
+        detail::require(reach <= double(std::numeric_limits<float>::max()), "sphere_projection",
+                        "the sphere must lie within float's range (|center| + radius <= FLT_MAX on each axis)");
     }
     glm::dvec3 normal(const glm::dvec3& p) const noexcept {
         const glm::dvec3 d = p - center;
@@ -102,6 +107,15 @@ inline edge_table build_edge_table(const mesh& m) {
     }
     table.use_offsets.push_back(uses.size());
     return table;
+}
+
+/// Checks what a projection gave: every position and normal finite in float (a user's
+/// projection, or points near float's limits).
+inline void require_projected_finite(const mesh& m, const char* where) {
+    const auto finite = [](const glm::vec3& v) { return is_finite(v.x) && is_finite(v.y) && is_finite(v.z); };
+    for (const glm::vec3& p : m.positions)
+        require(finite(p), where, "the projection gave a position that is not finite in float");
+    for (const glm::vec3& n : m.normals) require(finite(n), where, "the projection gave a normal that is not finite");
 }
 
 /// Checks that `levels` 1-to-4 splits keep every index and count within 32 bits.
@@ -177,6 +191,7 @@ mesh midpoint_subdivide(const mesh& input, std::uint32_t levels = 1, const P& pr
                 m.normals[v] = glm::vec3(projection.normal(detail::to_dvec(m.positions[v])));
         }
     }
+    if constexpr (!std::is_same_v<P, no_projection>) detail::require_projected_finite(m, "midpoint_subdivide");
     return m;
 }
 
@@ -311,6 +326,7 @@ mesh subdivide_silhouette(const mesh& input, const glm::vec3& eye, std::uint32_t
         }
         m.indices.swap(indices);
     }
+    if constexpr (!std::is_same_v<P, no_projection>) detail::require_projected_finite(m, "subdivide_silhouette");
     return m;
 }
 

@@ -11,11 +11,24 @@ struct clip_position {
     double x, y, z, w;
 };
 
-/// A clip plane a x + b y + c z + d w + offset >= 0 (the inside half-space).
+/// A clip plane a x + b y + c z + d w + offset >= 0 (the inside half-space), with at most one
+/// of a, b, c non-zero (the rasterizer's planes: x, y or z against w, or w alone).
 struct clip_plane {
     double a, b, c, d, offset;
     constexpr double distance(const clip_position& p) const noexcept {
         return a * p.x + b * p.y + c * p.z + d * p.w + offset;
+    }
+    /// Moves p onto the plane along the axis the plane bounds (x, y or z from w; w when the
+    /// plane is in w alone).
+    constexpr void snap(clip_position& p) const noexcept {
+        if (a != 0)
+            p.x = -(d * p.w + offset) / a;
+        else if (b != 0)
+            p.y = -(d * p.w + offset) / b;
+        else if (c != 0)
+            p.z = -(d * p.w + offset) / c;
+        else if (d != 0)
+            p.w = -offset / d;
     }
 };
 
@@ -58,6 +71,11 @@ std::size_t clip_against(const clip_plane& plane, const clip_polygon_vertex<V>* 
                             inside.position.y + t * (outside.position.y - inside.position.y),
                             inside.position.z + t * (outside.position.z - inside.position.z),
                             inside.position.w + t * (outside.position.w - inside.position.w)};
+            // the plane's own coordinate set on the plane: interpolated, it carries t's
+            // rounding times the edge's extent (an edge from x = -1e30 to 1e30 cut at the guard
+            // band x = 2^20 w came out at x = 0, and a triangle holding the whole viewport drew
+            // half of it)
+            plane.snap(cut.position);
             cut.varying = inside.varying * float(1 - t) + outside.varying * float(t);
             out[m++] = cut;
         }

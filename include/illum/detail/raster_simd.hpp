@@ -95,6 +95,35 @@ ILLUM_ALWAYS_INLINE auto encode_rgba8_lanes(const B (&c)[N]) noexcept {
     }
 }
 
+/// Each byte of each lane of `word` clamped to [lo, hi]'s byte at the same place (unsigned):
+/// for rgba8 words of a monotonic encoding E, clamp_bytes(E(v), E(lo), E(hi)) is
+/// E(clamp(v, lo, hi)) channel by channel, two instructions on native x86 words instead of
+/// a min and a max a channel in float.
+template <class I>
+ILLUM_ALWAYS_INLINE I clamp_bytes_lanes(const I& word, const I& lo, const I& hi) noexcept {
+#if defined(__AVX512BW__)
+    if constexpr (requires { static_cast<__m512i>(word); })
+        return I(_mm512_max_epu8(static_cast<__m512i>(lo), _mm512_min_epu8(static_cast<__m512i>(hi), static_cast<__m512i>(word))));
+#endif
+#if defined(__AVX2__)
+    if constexpr (requires { static_cast<__m256i>(word); })
+        return I(_mm256_max_epu8(static_cast<__m256i>(lo), _mm256_min_epu8(static_cast<__m256i>(hi), static_cast<__m256i>(word))));
+#endif
+    I out(0);
+    for (int shift = 0; shift < 32; shift += 8) {
+        const I mask(std::int32_t(0xff) << shift);
+        I b = word & mask, l = lo & mask, h = hi & mask;
+        // as unsigned bytes: the top byte's values compare as signed int32 once shifted down
+        b = (b >> shift) & I(0xff);
+        l = (l >> shift) & I(0xff);
+        h = (h >> shift) & I(0xff);
+        where(h < b, b) = h;
+        where(b < l, b) = l;
+        out = out | (b << shift);
+    }
+    return out;
+}
+
 #if defined(__AVX2__)
 /// Mask `pass` of an 8-lane native batch B as a vector whose lanes are -1.0f where it passes and
 /// 0 elsewhere: the sign bits blendv selects by and movemask reads.
@@ -803,6 +832,11 @@ struct colour_batch_fill {
                     return 0.0f;
                 }
             };
+            // the corners' range of each channel, as for_each_fragment bounds the varying
+            // (varying_range; flat's colour is the triangle's, never interpolated)
+            const std::array<V, 2> range = kind == colour_fragment::triangle
+                                               ? std::array<V, 2>{*vars[tri.slot[0]], *vars[tri.slot[0]]}
+                                               : varying_range<V>::of(*vars[tri.slot[0]], *vars[tri.slot[1]], *vars[tri.slot[2]]);
             // the lane walk with batch W (B, or H: half of B's lanes)
             const auto walk_with = [&]<class W>(std::type_identity<W>) {
                 W corner[3][channels];
@@ -830,14 +864,42 @@ struct colour_batch_fill {
                         return 0;
                     }
                 }();
+                // an interpolated colour within the corners' range (range, above): in float
+                // lanes, or for rgba8 words on the encoded bytes, whose bounds are the scalar
+                // path's pixels for the range's ends (the overflow map and the encoding are
+                // monotonic, so clamping the bytes gives the float clamp's pixel)
+                using I = std::experimental::rebind_simd_t<std::int32_t, W>;
+                const auto lane_bound = [&](int end) {
+                    if constexpr (lane_colours && kind == colour_fragment::interpolated) {
+                        std::array<W, channels> bound;
+                        for (std::size_t ch = 0; ch < channels; ++ch) bound[ch] = W(range[end][ch]);
+                        return bound;
+                    } else if constexpr (lane_words && kind == colour_fragment::interpolated) {
+                        const rgba8 pixel = as_pixel<rgba8>(overflow.map(range[end]));
+                        std::int32_t word;
+                        std::memcpy(&word, &pixel, sizeof word);
+                        return I(word);
+                    } else {
+                        (void)end;
+                        return 0;
+                    }
+                };
+                const auto lowest = lane_bound(0), highest = lane_bound(1);
                 // flat with its colour stored in lanes: a chunk too cheap for the early returns
                 constexpr bool skip_empty = !(kind == colour_fragment::triangle && (lane_colours || lane_words));
                 walk_lanes<W, Depth, Interp, HasDepth, skip_empty>(
                     ctx, walk, tri, target,
                     [&](Pixel* pixel, const typename W::mask_type& pass, const std::array<W, 3>& w, bool whole) {
-                        // channel ch of the varying v0 * w0 + v1 * w1 + v2 * w2
-                        const auto varying = [&](std::size_t ch) {
+                        // channel ch of the varying v0 * w0 + v1 * w1 + v2 * w2, and within the
+                        // corners' range
+                        const auto unbounded = [&](std::size_t ch) {
                             return corner[0][ch] * w[0] + corner[1][ch] * w[1] + corner[2][ch] * w[2];
+                        };
+                        const auto varying = [&](std::size_t ch) {
+                            if constexpr (lane_colours && kind == colour_fragment::interpolated)
+                                return illum::max(illum::min(unbounded(ch), highest[ch]), lowest[ch]);
+                            else // the scalar fallback (program.fragment), bounded as in for_each_fragment
+                                return illum::max(illum::min(unbounded(ch), W(range[1][ch])), W(range[0][ch]));
                         };
                         if constexpr (lane_colours) {
                             if constexpr (kind == colour_fragment::interpolated) {
@@ -851,8 +913,9 @@ struct colour_batch_fill {
                         if constexpr (lane_words) {
                             if constexpr (kind == colour_fragment::interpolated) {
                                 W c[encoded];
-                                for (std::size_t ch = 0; ch < encoded; ++ch) c[ch] = overflow.map_lit(varying(ch));
-                                store_rgba8_lanes<W>(pixel, encode_rgba8_lanes(c), pass, whole);
+                                for (std::size_t ch = 0; ch < encoded; ++ch) c[ch] = overflow.map_lit(unbounded(ch));
+                                store_rgba8_lanes<W>(pixel, clamp_bytes_lanes(encode_rgba8_lanes(c), lowest, highest),
+                                                     pass, whole);
                             } else {
                                 store_rgba8_lanes<W>(pixel, flat, pass, whole);
                             }

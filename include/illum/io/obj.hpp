@@ -51,7 +51,15 @@ mesh obj_to_mesh(const tinyobj::ObjReader& reader, const std::string& source) {
     std::vector<std::uint32_t> face_sizes;
     std::vector<tinyobj::index_t> corners;
     for (const tinyobj::shape_t& shape : reader.GetShapes()) {
-        for (unsigned char size : shape.mesh.num_face_vertices) face_sizes.push_back(size);
+        // tinyobjloader counts a face's vertices in an unsigned char: a face of 256 or more
+        // wraps, and the counts no longer add up to the shape's corners
+        std::size_t counted = 0;
+        for (const auto size : shape.mesh.num_face_vertices) {
+            face_sizes.push_back(std::uint32_t(size));
+            counted += std::size_t(size);
+        }
+        if (counted != shape.mesh.indices.size())
+            obj_fail(source, "a face has 256 or more vertices (tinyobjloader counts at most 255)");
         corners.insert(corners.end(), shape.mesh.indices.begin(), shape.mesh.indices.end());
     }
     if (face_sizes.empty()) obj_fail(source, "no faces");
