@@ -35,19 +35,20 @@ namespace detail {
 /// __m256, __m128 and their double forms), else void.
 template <class T, std::size_t N>
 struct x86_vector {
+    static constexpr bool native = false;
     using type = void;
 };
 #if defined(__AVX512F__)
-template <> struct x86_vector<float, 16> { using type = __m512; };
-template <> struct x86_vector<double, 8> { using type = __m512d; };
+template <> struct x86_vector<float, 16> { static constexpr bool native = true; using type = __m512; };
+template <> struct x86_vector<double, 8> { static constexpr bool native = true; using type = __m512d; };
 #endif
 #if defined(__AVX__)
-template <> struct x86_vector<float, 8> { using type = __m256; };
-template <> struct x86_vector<double, 4> { using type = __m256d; };
+template <> struct x86_vector<float, 8> { static constexpr bool native = true; using type = __m256; };
+template <> struct x86_vector<double, 4> { static constexpr bool native = true; using type = __m256d; };
 #endif
 #if defined(__SSE2__)
-template <> struct x86_vector<float, 4> { using type = __m128; };
-template <> struct x86_vector<double, 2> { using type = __m128d; };
+template <> struct x86_vector<float, 4> { static constexpr bool native = true; using type = __m128; };
+template <> struct x86_vector<double, 2> { static constexpr bool native = true; using type = __m128d; };
 #endif
 #if defined(__AVX512F__)
 ILLUM_ALWAYS_INLINE __m512 x86_max(__m512 a, __m512 b) noexcept { return _mm512_max_ps(a, b); }
@@ -77,8 +78,11 @@ ILLUM_ALWAYS_INLINE __m128d x86_min(__m128d a, __m128d b) noexcept { return _mm_
 /// docs/speed.md "Session 25"). `fallback()` for other batches.
 template <bool Max, class Batch, class Fallback>
 ILLUM_ALWAYS_INLINE Batch native_max_min(const Batch& a, const Batch& b, Fallback fallback) noexcept {
-    using V = typename x86_vector<typename Batch::value_type, Batch::size()>::type;
-    if constexpr (!std::is_void_v<V> && requires { static_cast<V>(a); }) {
+    // (`native` rather than std::is_void_v<V>: __m512 as a template argument drops its
+    // attributes, a -Wignored-attributes warning in every user's build)
+    using X = x86_vector<typename Batch::value_type, Batch::size()>;
+    using V = typename X::type;
+    if constexpr (X::native && requires { static_cast<V>(a); }) {
         if constexpr (Max)
             return Batch(x86_max(static_cast<V>(a), static_cast<V>(b)));
         else
