@@ -278,9 +278,12 @@ TEST_CASE("begin/end misuse is INVALID_OPERATION", "[gl]") {
     // error there, recorded, and returns 0, as Mesa's)
     float light[4] = {-2, -2, -2, -2}, material_value[4] = {-2, -2, -2, -2}, value[16] = {-2};
     int integer = -2;
+    CHECK_FALSE(gl.inside_begin_end());
     gl.begin(TRIANGLES);
+    CHECK(gl.inside_begin_end()); // the facade's own query (no GL query is allowed here)
     CHECK(gl.get_error() == NO_ERROR);
     gl.end();
+    CHECK_FALSE(gl.inside_begin_end());
     CHECK(gl.get_error() == INVALID_OPERATION);
     const std::vector<std::function<void()>> refused_queries = {
         [&] { gl.get_lightfv(LIGHT0, DIFFUSE, light); },

@@ -398,6 +398,10 @@ public:
 
     // ------------------------------------------------------------ errors
 
+    /// Whether a begin() is open (not a GL query: GL has none, and its queries are errors
+    /// between Begin and End, so code that must know, as the fuzzer does, asks here).
+    bool inside_begin_end() const noexcept { return in_begin_; }
+
     /// glGetError: the first error recorded since the last call (then cleared), or NO_ERROR.
     enum_type get_error() noexcept {
         if (!outside_begin()) return NO_ERROR; // as Mesa: the error recorded, 0 returned

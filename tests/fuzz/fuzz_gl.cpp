@@ -311,8 +311,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                 set = {3 + elem % 2, stride, length};
                 break;
             }
-            // refused inside begin/end (INVALID_OPERATION): the previous array stays
-            if (ctx.get_error() == g::NO_ERROR) {
+            // refused inside begin/end (INVALID_OPERATION): the previous array stays. Asked of
+            // inside_begin_end(): glGetError there is itself refused and returns NO_ERROR.
+            if (!ctx.inside_begin_end() && ctx.get_error() == g::NO_ERROR) {
                 checked[which] = true;
                 shape[which] = set;
             }
@@ -320,8 +321,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             break;
         }
         case 28: { // draws with indices beyond the arrays: allowed only when every array read is checked
-            const bool safe = checked[0] && (checked[1] || !ctx.is_enabled(g::NORMAL_ARRAY)) &&
-                              (checked[2] || !ctx.is_enabled(g::COLOR_ARRAY));
+            // inside begin/end the draw is refused (and glIsEnabled too, which says false there)
+            const bool inside = ctx.inside_begin_end();
+            const bool safe = inside || (checked[0] && (checked[1] || !ctx.is_enabled(g::NORMAL_ARRAY)) &&
+                                         (checked[2] || !ctx.is_enabled(g::COLOR_ARRAY)));
             const g::enum_type mode = g::enum_type(in.byte() % 10u);
             const std::uint8_t b = in.byte();
             if (!safe) break;
@@ -357,6 +360,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                 largest = std::uint64_t(first + n - 1);
                 break;
             }
+            }
+            if (inside) { // refused (INVALID_OPERATION): nothing drawn
+                if (!std::equal(before.begin(), before.end(), ctx.colour_buffer().data()))
+                    fail("a draw inside begin/end changed pixels", 0, double(largest));
+                break;
             }
             // a draw reaching an element outside a checked array is refused and draws nothing
             const bool outside = any && ctx.is_enabled(g::VERTEX_ARRAY) &&

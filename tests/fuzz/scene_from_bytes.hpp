@@ -153,7 +153,9 @@ fuzz_scene<C> scene_from_bytes(byte_source& in) {
         detail::accepted([&] { scene.spot_lights.emplace_back(p, d, cutoff, exponent, ia, id, is, att); },
                          scene.rejected);
     }
-    scene.eye = in.vector();
+    // a local viewer's eye must be finite (local_viewer checks it): otherwise the origin
+    const glm::vec3 eye = in.vector();
+    detail::accepted([&] { scene.eye = local_viewer(eye).eye(); }, scene.rejected);
     const glm::vec3 vd = safe_normalize(in.vector(), exact_math{});
     if (vd.x != 0 || vd.y != 0 || vd.z != 0) scene.view_direction = vd;
 
