@@ -285,18 +285,29 @@ TEST_CASE("begin/end misuse is INVALID_OPERATION", "[gl]") {
     gl.end();
     CHECK_FALSE(gl.inside_begin_end());
     CHECK(gl.get_error() == INVALID_OPERATION);
-    const std::vector<std::function<void()>> refused_queries = {
+    const std::vector<std::function<void()>> refused = {
         [&] { gl.get_lightfv(LIGHT0, DIFFUSE, light); },
         [&] { gl.get_materialfv(FRONT, DIFFUSE, material_value); },
         [&] { gl.get_integerv(SHADE_MODEL, &integer); },
         [&] { gl.get_floatv(MODELVIEW_MATRIX, value); },
         [&] { CHECK_FALSE(gl.is_enabled(LIGHT0)); }, // (LIGHT0 is off; a refused query says false)
+        [&] { gl.enable(LIGHTING); },
+        [&] { gl.shade_model(FLAT); },
+        [&] { gl.load_identity(); },
+        [&] { gl.clear(COLOR_BUFFER_BIT); },
+        [&] { set4(gl, LIGHT0, DIFFUSE, 0.5f, 0.5f, 0.5f, 1); },
+        [&] { gl.lightf(LIGHT0, SPOT_EXPONENT, 3); },
+        [&] { gl.light_modeli(LIGHT_MODEL_TWO_SIDE, 1); },
+        [&] { gl.color_material(FRONT, DIFFUSE); },
+        [&] { gl.enable(COLOR_MATERIAL); },
+        [&] { gl.color_pointer(3, FLOAT, 0, static_cast<const void*>(nullptr)); },
+        [&] { gl.draw_arrays(TRIANGLES, 0, 3); },
     };
-    for (std::size_t k = 0; k < refused_queries.size(); ++k) {
+    for (std::size_t k = 0; k < refused.size(); ++k) {
         gl.begin(TRIANGLES);
-        refused_queries[k]();
+        refused[k]();
         gl.end();
-        INFO("query " << k);
+        INFO("call " << k);
         CHECK(gl.get_error() == INVALID_OPERATION);
     }
     CHECK(light[0] == -2);
@@ -310,28 +321,6 @@ TEST_CASE("begin/end misuse is INVALID_OPERATION", "[gl]") {
     CHECK(gl.get_error() == INVALID_OPERATION);
     CHECK(gl.is_enabled(LIGHT0));
     gl.disable(LIGHT0);
-    gl.begin(TRIANGLES);
-    const std::vector<std::function<void()>> refused = {
-        [&] { gl.enable(LIGHTING); },
-        [&] { gl.shade_model(FLAT); },
-        [&] { gl.load_identity(); },
-        [&] { gl.clear(COLOR_BUFFER_BIT); },
-        [&] { set4(gl, LIGHT0, DIFFUSE, 0.5f, 0.5f, 0.5f, 1); },
-        [&] { gl.lightf(LIGHT0, SPOT_EXPONENT, 3); },
-        [&] { gl.light_modeli(LIGHT_MODEL_TWO_SIDE, 1); },
-        [&] { gl.color_material(FRONT, DIFFUSE); },
-        [&] { gl.enable(COLOR_MATERIAL); },
-        [&] { gl.color_pointer(3, FLOAT, 0, static_cast<const void*>(nullptr)); },
-        [&] { gl.draw_arrays(TRIANGLES, 0, 3); },
-    };
-    gl.end();
-    for (std::size_t k = 0; k < refused.size(); ++k) {
-        gl.begin(TRIANGLES);
-        refused[k]();
-        gl.end();
-        INFO("call " << k);
-        CHECK(gl.get_error() == INVALID_OPERATION);
-    }
     CHECK(gl.get_error() == NO_ERROR);
     CHECK_FALSE(gl.is_enabled(LIGHTING));
     CHECK_FALSE(gl.is_enabled(COLOR_MATERIAL));
@@ -1288,9 +1277,7 @@ TEST_CASE("smooth shading of one colour draws that colour exactly, as Mesa", "[g
     gl.matrix_mode(MODELVIEW);
     gl.color3f(0.5f, 0.9f, 0.5f);
     gl.begin(TRIANGLES);
-    gl.vertex3f(-1, -1, 0);
-    gl.vertex3f(1, -1, 0);
-    gl.vertex3f(0, 1, 0);
+    for (const auto& [x, y] : {std::pair{-1.f, -1.f}, std::pair{1.f, -1.f}, std::pair{0.f, 1.f}}) gl.vertex3f(x, y, 0);
     gl.end();
     int covered = 0, wrong = 0;
     for (int y = 0; y < 64; ++y)
