@@ -132,3 +132,26 @@ TEST_CASE("edge statistics see holes and fins", "[mesh]") {
     CHECK(e.boundary_edges == 6);
     CHECK(e.edges == 7);
 }
+
+TEST_CASE("edge statistics see a T-junction as a crack", "[mesh]") {
+    // The seed's shared-vertex problem: vertex 4, the midpoint of edge (0, 1), is a corner of
+    // the two triangles above the edge but not of the one below it, whose edge (0, 1) then has
+    // no partner: the shading (and the coverage) along it need not match. The four boundary
+    // edges of the outline plus (0, 1), (1, 4), (4, 0) along the crack; one interior edge (3, 4).
+    mesh m;
+    m.positions = {{0, 0, 0}, {2, 0, 0}, {1, -1, 0}, {1, 1, 0}, {1, 0, 0}};
+    m.indices = {0, 2, 1, 0, 4, 3, 4, 1, 3};
+    edge_statistics e = compute_edge_statistics(m);
+    CHECK(e.edges == 8);
+    CHECK(e.boundary_edges == 7);
+    CHECK(e.non_manifold_edges == 0);
+    CHECK(e.inconsistent_edges == 0);
+    CHECK_FALSE(e.closed());
+    // splitting the lower triangle at vertex 4 removes the T-junction: (0, 4) and (4, 1) are
+    // each shared by two triangles, and only the outline is left open
+    m.indices = {0, 2, 4, 4, 2, 1, 0, 4, 3, 4, 1, 3};
+    e = compute_edge_statistics(m);
+    CHECK(e.edges == 8);
+    CHECK(e.boundary_edges == 4);
+    CHECK(e.inconsistent_edges == 0);
+}

@@ -118,14 +118,14 @@ TEST_CASE("Phong shading of a tessellated sphere matches the analytic Blinn-Phon
     CHECK(worst <= tolerance);
 }
 
-TEST_CASE("Gouraud misses a highlight inside a big triangle that Phong catches and flat is constant",
-          "[renderer][shading_models]") {
-    // A quad [-1,1]^2 at z = -2 (vertex normals +z), orthographic, 64 x 64 pixels. A point light
-    // 1 unit in front of its centre, pure specular k_s = 1, n = 50, infinite viewer V = +z.
-    // At the corners N.H = 1.5774 / 1.7763 (L = (-1,-1,1)/sqrt 3): I = 0.8880^50 ~ 2.6e-3.
-    // Gouraud: all four vertices equal, so the whole quad is that corner value. Phong: the
-    // analytic per-pixel value (the plane is flat, so exact up to float rounding, 1e-4).
-    // Flat (face normal): each triangle the value at its centroid (+-1/3, +-1/3).
+/// A quad [-1,1]^2 at z = -2 (vertex normals +z), orthographic, 64 x 64 pixels. A point light
+/// 1 unit in front of its centre, pure specular k_s = 1, n = 50, infinite viewer V = +z, with
+/// specular model M; spec_at(x, y) is its analytic value at the plane's point (x, y).
+/// Gouraud: all four vertices equal, so the whole quad is the corner value. Phong: the
+/// analytic per-pixel value (the plane is flat, so exact up to float rounding, 1e-4). Flat
+/// (face normal): each triangle the value at its centroid (+-1/3, +-1/3).
+template <class M, class Spec>
+void check_highlight_inside_quad(const Spec& spec_at) {
     const int size = 64;
     using C = gray_f;
     const auto lights = std::tuple{point_light<C>{{0, 0, -1}, C::gray_level(1)}};
@@ -133,13 +133,8 @@ TEST_CASE("Gouraud misses a highlight inside a big triangle that Phong catches a
     const material<C> shiny = material<C>::coefficients(0, 0, 1, 50);
     const glm::mat4 model_view = glm::translate(glm::mat4(1), glm::vec3(0, 0, -2));
     const glm::mat4 projection = glm::ortho(-1.0f, 1.0f, -1.0f, 1.0f, 0.5f, 10.0f);
-    const auto spec_at = [](double x, double y) {
-        const glm::dvec3 p{x, y, -2}, l = glm::normalize(glm::dvec3(0, 0, -1) - p);
-        const glm::dvec3 h = glm::normalize(l + glm::dvec3(0, 0, 1));
-        return std::pow(h.z, 50.0);
-    };
     const auto render = [&](auto interpolator) {
-        renderer<C, decltype(interpolator), blinn_phong, L> r(lights);
+        renderer<C, decltype(interpolator), M, L> r(lights);
         r.options().view = {0, 0, size, size};
         image<C> img(size, size, C::splat(-1));
         r.draw({img.view(), {}}, unit_quad(), shiny, model_view, projection);
@@ -165,13 +160,35 @@ TEST_CASE("Gouraud misses a highlight inside a big triangle that Phong catches a
             max_phong = std::max(max_phong, double(phong(px, row)[0]));
         }
     CHECK(max_gouraud < 0.01);
-    CHECK(max_phong > 0.99);
+    CHECK(max_phong > 0.98);
 }
 
-TEST_CASE("flat shading is one colour per triangle while Gouraud varies inside it", "[renderer][shading_models]") {
-    // One triangle with three different vertex normals under a light at infinity (Lambert):
-    // flat = the equation at the last vertex everywhere; Gouraud = exactly the vertex values at
-    // the vertex pixels and a spread of values in between.
+TEST_CASE("Gouraud misses a highlight inside a big triangle that Phong catches and flat is constant",
+          "[renderer][shading_models]") {
+    SECTION("Blinn-Phong (N.H)^n") {
+        // At the corners N.H = 1.5774 / 1.7763 (L = (-1,-1,1)/sqrt 3): I = 0.8880^50 ~ 2.6e-3
+        check_highlight_inside_quad<blinn_phong>([](double x, double y) {
+            const glm::dvec3 p{x, y, -2}, l = glm::normalize(glm::dvec3(0, 0, -1) - p);
+            return std::pow(glm::normalize(l + glm::dvec3(0, 0, 1)).z, 50.0);
+        });
+    }
+    SECTION("Phong (R.V)^n") {
+        // L = (-x, -y, 1) / |.|, N = +z: R = 2 (N.L) N - L = (x, y, 1) / |.|, so R.V =
+        // 1 / sqrt(1 + x^2 + y^2) and I = (1 + x^2 + y^2)^-25: 3^-25 ~ 1.2e-12 at the corners,
+        // (1 + 2 / 4096)^-25 = 0.988 at the pixels next to the centre
+        check_highlight_inside_quad<phong>([](double x, double y) { return std::pow(1 + x * x + y * y, -25.0); });
+    }
+}
+
+TEST_CASE("flat shading is one colour per triangle, Gouraud interpolates intensities, Phong normals",
+          "[renderer][shading_models]") {
+    // One triangle A(-1,-1) B(1,-1) C(-1,1) with normals n_A = (-1,0,1)/sqrt 2, n_B = (1,0,1)/sqrt 2,
+    // n_C = (0,0,1) under a light at infinity along +z (Lambert, k_d 1), orthographic: flat =
+    // the equation at the last vertex everywhere (first vertex: at A). At a pixel centre (x, y)
+    // the barycentrics are b_B = (1 + x) / 2, b_C = (1 + y) / 2, b_A = 1 - b_B - b_C. Gouraud
+    // (the seed's I_p from I_a and I_b, here in barycentric form) = b_A I_A + b_B I_B + b_C I_C
+    // with I_A = I_B = 1 / sqrt 2, I_C = 1; Phong = N.L of the interpolated, renormalised normal
+    // n = b_A n_A + b_B n_B + b_C n_C: n_z / |n|. At the centroid Gouraud 0.8047, Phong 1.
     using C = gray_f;
     mesh tri;
     tri.positions = {{-1, -1, 0}, {1, -1, 0}, {-1, 1, 0}};
@@ -192,19 +209,120 @@ TEST_CASE("flat shading is one colour per triangle while Gouraud varies inside i
     const image<C> flat = render(flat_shading<>{});
     const image<C> first = render(flat_shading<flat_normal::first_vertex>{});
     const image<C> gouraud = render(gouraud_shading{});
+    const image<C> phong = render(phong_shading{});
+    const double r = 1 / std::sqrt(2.0);
     float lo = 2, hi = -1;
-    int covered = 0;
-    for (int y = 0; y < size; ++y)
-        for (int x = 0; x < size; ++x) {
-            if (flat(x, y)[0] == -1.0f) continue;
+    int covered = 0, wrong_gouraud = 0, wrong_phong = 0;
+    for (int row = 0; row < size; ++row)
+        for (int px = 0; px < size; ++px) {
+            if (flat(px, row)[0] == -1.0f) continue;
             ++covered;
-            CHECK(flat(x, y)[0] == 1.0f);                               // N.L of (0,0,1)
-            CHECK(first(x, y)[0] == Approx(1 / std::sqrt(2.0f)).epsilon(1e-6)); // of (-1,0,1)/sqrt 2
-            lo = std::min(lo, gouraud(x, y)[0]);
-            hi = std::max(hi, gouraud(x, y)[0]);
+            CHECK(flat(px, row)[0] == 1.0f);                               // N.L of (0,0,1)
+            CHECK(first(px, row)[0] == Approx(1 / std::sqrt(2.0f)).epsilon(1e-6)); // of (-1,0,1)/sqrt 2
+            const double x = (px + 0.5) / (size / 2) - 1, y = (size - 1 - row + 0.5) / (size / 2) - 1;
+            const double b_b = (1 + x) / 2, b_c = (1 + y) / 2, b_a = 1 - b_b - b_c;
+            const glm::dvec3 n{(b_b - b_a) * r, 0, (b_a + b_b) * r + b_c};
+            wrong_gouraud += std::abs(double(gouraud(px, row)[0]) - ((b_a + b_b) * r + b_c)) > 1e-5;
+            wrong_phong += std::abs(double(phong(px, row)[0]) - n.z / glm::length(n)) > 1e-5;
+            lo = std::min(lo, gouraud(px, row)[0]);
+            hi = std::max(hi, gouraud(px, row)[0]);
         }
     CHECK(covered == size * size / 2 - size / 2);
+    CHECK(wrong_gouraud == 0);
+    CHECK(wrong_phong == 0);
     CHECK(hi - lo > 0.2f);
+}
+
+TEST_CASE("flat shading is exact for a planar face with the light and the viewer at infinity",
+          "[renderer][shading_models]") {
+    // The seed: with L and V constant and N constant over a planar face, N.L and R.V are the
+    // same everywhere, so one evaluation per face is the exact answer. A triangle with all
+    // normals (0,0,1), L = (1,1,2)/sqrt 6, V = +z, Phong (R.V)^8, k_a 0.2, k_d 0.5, k_s 0.5,
+    // I_a = I_p = 1: N.L = 2/sqrt 6, R = 2 (N.L) N - L = (-1,-1,2)/sqrt 6, R.V = 2/sqrt 6, so
+    // I = 0.2 + 0.5 * 2/sqrt 6 + 0.5 * (2/3)^4 = 0.707013 at every pixel, whichever shading.
+    using C = gray_f;
+    mesh tri;
+    tri.positions = {{-1, -1, 0}, {1, -1, 0}, {-1, 1, 0}};
+    tri.normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+    tri.indices = {0, 1, 2};
+    const auto lights = std::tuple{ambient_light<C>{C::gray_level(1)}, directional_light<C>{{1, 1, 2}, C::gray_level(1)}};
+    using L = std::remove_const_t<decltype(lights)>;
+    const material<C> m = material<C>::coefficients(0.2f, 0.5f, 0.5f, 8);
+    const glm::mat4 projection = glm::ortho(-1.0f, 1.0f, -1.0f, 1.0f, -1.0f, 1.0f);
+    const double expected = 0.2 + 0.5 * 2 / std::sqrt(6.0) + 0.5 * 16.0 / 81.0;
+    const int size = 24;
+    const auto check = [&](auto interpolator) {
+        renderer<C, decltype(interpolator), phong, L> r(lights);
+        r.options().view = {0, 0, size, size};
+        image<C> img(size, size, C::splat(-1));
+        r.draw({img.view(), {}}, tri, m, glm::mat4(1), projection);
+        int covered = 0, wrong = 0;
+        for (int y = 0; y < size; ++y)
+            for (int x = 0; x < size; ++x) {
+                if (img(x, y)[0] == -1.0f) continue;
+                ++covered;
+                wrong += std::abs(double(img(x, y)[0]) - expected) > 1e-6;
+            }
+        CHECK(covered == size * size / 2 - size / 2);
+        CHECK(wrong == 0);
+    };
+    check(flat_shading<>{});
+    check(flat_shading<flat_normal::face_normal>{});
+    check(gouraud_shading{});
+    check(phong_shading{});
+}
+
+TEST_CASE("interpolated shading of a polygon does not depend on its orientation on the screen",
+          "[renderer][shading_models]") {
+    // The seed's problem: scan-line interpolation of a polygon's intensities changes as the
+    // polygon rotates on the screen. Here polygons are triangulated in the mesh, before
+    // projection, and interpolated per triangle in barycentric form, so rotating a quad by 90
+    // degrees about the view axis rotates its image: pixel (px, py) of the upright quad (py
+    // counted from the bottom) is pixel (size - 1 - py, px) of the rotated one. A quad with four
+    // different normals (Lambert, light along +z: a rotation about z keeps every N.L), Gouraud
+    // and Phong, every pixel covered in both compared within 1e-6.
+    using C = gray_f;
+    const std::vector<glm::vec3> corners = {{-0.8f, -0.6f, 0}, {0.7f, -0.8f, 0}, {0.8f, 0.75f, 0}, {-0.5f, 0.6f, 0}};
+    const std::uint32_t sizes[] = {4}, polygon[] = {0, 1, 2, 3};
+    mesh quad = triangulate_polygons(corners, sizes, polygon);
+    quad.normals = {glm::normalize(glm::vec3(-1, 0, 1)), glm::normalize(glm::vec3(0.2f, -0.9f, 1)),
+                    glm::normalize(glm::vec3(1, 1, 0.5f)), {0, 0, 1}};
+    const auto lights = std::tuple{directional_light<C>{{0, 0, 1}, C::gray_level(1)}};
+    using L = std::remove_const_t<decltype(lights)>;
+    const material<C> matte = material<C>::coefficients(0, 1, 0, 0);
+    const glm::mat4 projection = glm::ortho(-1.0f, 1.0f, -1.0f, 1.0f, -1.0f, 1.0f);
+    glm::mat4 quarter(0.0f); // exactly (x, y) -> (-y, x)
+    quarter[0][1] = 1;
+    quarter[1][0] = -1;
+    quarter[2][2] = 1;
+    quarter[3][3] = 1;
+    const int size = 40;
+    const auto check = [&](auto interpolator) {
+        const auto render = [&](const glm::mat4& model_view) {
+            renderer<C, decltype(interpolator), lambert, L> r(lights);
+            r.options().view = {0, 0, size, size};
+            image<C> img(size, size, C::splat(-1));
+            r.draw({img.view(), {}}, quad, matte, model_view, projection);
+            return img;
+        };
+        const image<C> upright = render(glm::mat4(1)), rotated = render(quarter);
+        int compared = 0, wrong = 0;
+        float lo = 2, hi = -1;
+        for (int py = 0; py < size; ++py)
+            for (int px = 0; px < size; ++px) {
+                const float a = upright(px, size - 1 - py)[0], b = rotated(size - 1 - py, size - 1 - px)[0];
+                if (a == -1.0f || b == -1.0f) continue;
+                ++compared;
+                wrong += std::abs(a - b) > 1e-6f;
+                lo = std::min(lo, a);
+                hi = std::max(hi, a);
+            }
+        CHECK(compared > size * size / 3);
+        CHECK(hi - lo > 0.3f); // the intensities do vary over the quad
+        CHECK(wrong == 0);
+    };
+    check(gouraud_shading{});
+    check(phong_shading{});
 }
 
 TEST_CASE("renderer: normals go through the inverse transpose of model_view and are renormalised",
@@ -325,6 +443,17 @@ TEST_CASE("renderer: resolve runs the overflow policy's frame pass", "[renderer]
     colour.view().for_each([](const C& c) { CHECK(c[0] == 2.0f); }); // k_a I_a, kept until resolve
     r.resolve({colour.view(), {}});
     colour.view().for_each([](const C& c) { CHECK(c[0] == 1.0f); });
+    // a peak within range (0.0625 * 4 = 0.25) is left alone by default; `always` maps it to
+    // the maximum too (0.25 / 0.25 * 1 = 1 exactly)
+    for (const bool always : {false, true}) {
+        renderer<C, gouraud_shading, lambert, L, divide_by_peak> dim(lights, {}, {}, {}, divide_by_peak(1, always));
+        dim.options().view = {0, 0, 4, 4};
+        image<C> c(4, 4, C::zero());
+        dim.draw({c.view(), {}}, unit_quad(), material<C>::coefficients(0.0625f, 0, 0, 0), glm::mat4(1),
+                 glm::ortho(-1.0f, 1.0f, -1.0f, 1.0f, -1.0f, 1.0f));
+        dim.resolve({c.view(), {}});
+        c.view().for_each([&](const C& p) { CHECK(p[0] == (always ? 1.0f : 0.25f)); });
+    }
 }
 
 TEST_CASE("renderer: bad input throws invalid_parameter before drawing", "[renderer][errors]") {
@@ -420,8 +549,9 @@ const std::vector<bool>& policy_coverage() {
 /// the depth test passes (depth cleared to 1, or to 0 for depth_greater / depth_gequal) at
 /// exactly the covered pixels, and there every lit channel is finite and >= 0.25 (the emission
 /// plus non-negative terms; cel_shading's quarter steps keep 0.25), <= 1 under clamp_overflow
-/// and divide_by_peak (which maps the frame's peak to 1), exactly 0.25 under the emissive model
-/// (no ambient, diffuse or specular term) unless divide_by_peak makes it 1; depth_never and
+/// and divide_by_peak (which divides by the frame's peak when that is above 1), exactly 0.25
+/// under the emissive model (no ambient, diffuse or specular term; a peak of 0.25 is left
+/// alone by divide_by_peak); depth_never and
 /// depth_equal (nothing in the frame is at depth 1) draw nothing; every other pixel keeps the
 /// clear values.
 template <class C, class I, class M, class O = clamp_overflow, class V = infinite_viewer, class Math = exact_math,
@@ -458,7 +588,7 @@ void instantiate_and_draw() {
                 bool ok = std::isfinite(v) && v >= 0;
                 if constexpr (!std::is_same_v<O, divide_by_peak>) ok = ok && v >= 0.25;
                 if constexpr (!std::is_same_v<O, keep_hdr>) ok = ok && v <= 1;
-                if constexpr (std::is_same_v<M, emissive>) ok = ok && v == (std::is_same_v<O, divide_by_peak> ? 1.0 : 0.25);
+                if constexpr (std::is_same_v<M, emissive>) ok = ok && v == 0.25;
                 wrong_colour += !ok;
             }
         }
@@ -525,6 +655,7 @@ template <class C, class I>
 void every_other_policy() {
     instantiate_and_draw<C, I, blinn_phong, keep_hdr>();
     instantiate_and_draw<C, I, blinn_phong, divide_by_peak>();
+    instantiate_and_draw<C, I, emissive, divide_by_peak>();
     instantiate_and_draw<C, I, blinn_phong, clamp_overflow, local_viewer>();
     instantiate_and_draw<C, I, blinn_phong, clamp_overflow, infinite_viewer, unnormalized_math>();
     instantiate_and_draw<C, I, blinn_phong, clamp_overflow, infinite_viewer, exact_math, screen_linear>();
