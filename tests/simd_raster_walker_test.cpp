@@ -40,7 +40,7 @@ mesh span_rectangles() {
         add_triangle(m, at_pixel(x0, y, -0.5f), at_pixel(x0, y1, -0.5f), at_pixel(x1, y, 0.5f));
         add_triangle(m, at_pixel(x1, y, 0.5f), at_pixel(x0, y1, -0.5f), at_pixel(x1, y1, 0.5f));
     }
-    for (int width : {1, 4, 7, 8, 9, 15, 16, 17, 33}) {
+    for (int width : {1, 4, 7, 8, 9, 15, 16, 17, 31, 32, 33}) {
         for (float right : {float(walk_width), float(walk_width) - 0.5f}) {
             const float y0 = float(walk_height) - 8.0f + (right == float(walk_width) ? 0.0f : 4.0f);
             const float x0 = right - float(width);

@@ -448,10 +448,13 @@ bool lane_walk_applies(const triangle_walk& walk, const fixed_triangle& tri, int
 /// unchanged): the group lies inside the row's span, or ctx.rewritable_overrun covers it.
 /// Depth is read and written only at columns of the row's span, or as a whole batch when
 /// `whole` (the pixels of lanes that do not pass get their own values back). A bounding box
-/// of at most 2 B::size() columns (those rows are not trimmed) is walked as one or two groups
-/// a row with their lanes' edge values stepped from row to row, instead of three 64-bit edge
-/// evaluations and a loop over the groups a row (A/B: one group, flat 1.02x-1.08x, Gouraud
-/// 0.96x-1.03x; then up to two, 1.00x-1.07x more). SkipEmpty: a group with no covered lane
+/// of at most 2 B::size() columns is walked as one or two groups a row with their lanes' edge
+/// values stepped from row to row and tested per lane, instead of three 64-bit edge
+/// evaluations, a trimmed span and a loop over the groups a row (A/B: one group, flat
+/// 1.02x-1.08x, Gouraud 0.96x-1.03x; then up to two, 1.00x-1.07x more; with 16 lanes, boxes of
+/// 17 to 32 columns stepped too instead of trimmed, which make_triangle_walk decides at 16 for
+/// the scalar walk: Gouraud 20k 1.08x, flat 20k 1.12x, Phong 1.02x-1.04x, 200k 1.00x,
+/// docs/speed.md "Session 27"). SkipEmpty: a group with no covered lane
 /// returns before its divisions and one whose lanes all fail the depth test before `chunk`;
 /// without it every group of the box runs to `chunk` (with an empty mask where nothing
 /// passes, which must then write nothing): branches at a small triangle's edges mispredict,
@@ -533,9 +536,10 @@ void walk_lanes(const raster_context& ctx, const triangle_walk& walk, const fixe
         chunk(target.colour.row(row) + column, pass, Interp::weights(b, inv_w), whole);
     };
 
-    if (!walk.trim && tri.column_end - tri.column_begin <= 2 * lanes) {
-        // a bounding box of at most two groups of columns: one or two groups a row from
-        // column_begin, their lanes' edge values stepped from row to row in 32-bit lanes
+    if (tri.column_end - tri.column_begin <= 2 * lanes) {
+        // a bounding box of at most two groups of columns (trimmed or not: each lane tests its
+        // edges): one or two groups a row from column_begin, their lanes' edge values stepped
+        // from row to row in 32-bit lanes
         // (exact: each is an edge value inside the box that edges_fit_32 bounds; no step past
         // the last row)
         const int width = tri.column_end - tri.column_begin;
