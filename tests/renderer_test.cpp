@@ -64,6 +64,19 @@ mesh unit_quad() {
     return m;
 }
 
+/// `m` drawn by renderer<gray_f, I, M, Lights> into a size x size gray image cleared to -1
+/// (no depth), model_view and projection as given (the projection by default [-1, 1]^3 ortho).
+template <class I, class M, class Lights>
+image<gray_f> draw_gray(const Lights& lights, const mesh& m, const material<gray_f>& mat, int size,
+                        const glm::mat4& model_view = glm::mat4(1),
+                        const glm::mat4& projection = glm::ortho(-1.0f, 1.0f, -1.0f, 1.0f, -1.0f, 1.0f)) {
+    renderer<gray_f, I, M, Lights> r(lights);
+    r.options().view = {0, 0, size, size};
+    image<gray_f> img(size, size, gray_f::splat(-1));
+    r.draw({img.view(), {}}, m, mat, model_view, projection);
+    return img;
+}
+
 } // namespace
 
 TEST_CASE("Phong shading of a tessellated sphere matches the analytic Blinn-Phong sphere", "[renderer][phong]") {
@@ -129,17 +142,10 @@ void check_highlight_inside_quad(const Spec& spec_at) {
     const int size = 64;
     using C = gray_f;
     const auto lights = std::tuple{point_light<C>{{0, 0, -1}, C::gray_level(1)}};
-    using L = std::remove_const_t<decltype(lights)>;
     const material<C> shiny = material<C>::coefficients(0, 0, 1, 50);
     const glm::mat4 model_view = glm::translate(glm::mat4(1), glm::vec3(0, 0, -2));
     const glm::mat4 projection = glm::ortho(-1.0f, 1.0f, -1.0f, 1.0f, 0.5f, 10.0f);
-    const auto render = [&](auto interpolator) {
-        renderer<C, decltype(interpolator), M, L> r(lights);
-        r.options().view = {0, 0, size, size};
-        image<C> img(size, size, C::splat(-1));
-        r.draw({img.view(), {}}, unit_quad(), shiny, model_view, projection);
-        return img;
-    };
+    const auto render = [&]<class I>(I) { return draw_gray<I, M>(lights, unit_quad(), shiny, size, model_view, projection); };
     const image<C> gouraud = render(gouraud_shading{});
     const image<C> phong = render(phong_shading{});
     const image<C> flat = render(flat_shading<flat_normal::face_normal>{});
@@ -195,17 +201,9 @@ TEST_CASE("flat shading is one colour per triangle, Gouraud interpolates intensi
     tri.normals = {glm::normalize(glm::vec3(-1, 0, 1)), glm::normalize(glm::vec3(1, 0, 1)), {0, 0, 1}};
     tri.indices = {0, 1, 2};
     const auto lights = std::tuple{directional_light<C>{{0, 0, 1}, C::gray_level(1)}};
-    using L = std::remove_const_t<decltype(lights)>;
     const material<C> matte = material<C>::coefficients(0, 1, 0, 0);
-    const glm::mat4 projection = glm::ortho(-1.0f, 1.0f, -1.0f, 1.0f, -1.0f, 1.0f);
     const int size = 32;
-    const auto render = [&](auto interpolator) {
-        renderer<C, decltype(interpolator), lambert, L> r(lights);
-        r.options().view = {0, 0, size, size};
-        image<C> img(size, size, C::splat(-1));
-        r.draw({img.view(), {}}, tri, matte, glm::mat4(1), projection);
-        return img;
-    };
+    const auto render = [&]<class I>(I) { return draw_gray<I, lambert>(lights, tri, matte, size); };
     const image<C> flat = render(flat_shading<>{});
     const image<C> first = render(flat_shading<flat_normal::first_vertex>{});
     const image<C> gouraud = render(gouraud_shading{});
@@ -246,16 +244,11 @@ TEST_CASE("flat shading is exact for a planar face with the light and the viewer
     tri.normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
     tri.indices = {0, 1, 2};
     const auto lights = std::tuple{ambient_light<C>{C::gray_level(1)}, directional_light<C>{{1, 1, 2}, C::gray_level(1)}};
-    using L = std::remove_const_t<decltype(lights)>;
     const material<C> m = material<C>::coefficients(0.2f, 0.5f, 0.5f, 8);
-    const glm::mat4 projection = glm::ortho(-1.0f, 1.0f, -1.0f, 1.0f, -1.0f, 1.0f);
     const double expected = 0.2 + 0.5 * 2 / std::sqrt(6.0) + 0.5 * 16.0 / 81.0;
     const int size = 24;
-    const auto check = [&](auto interpolator) {
-        renderer<C, decltype(interpolator), phong, L> r(lights);
-        r.options().view = {0, 0, size, size};
-        image<C> img(size, size, C::splat(-1));
-        r.draw({img.view(), {}}, tri, m, glm::mat4(1), projection);
+    const auto check = [&]<class I>(I) {
+        const image<C> img = draw_gray<I, phong>(lights, tri, m, size);
         int covered = 0, wrong = 0;
         for (int y = 0; y < size; ++y)
             for (int x = 0; x < size; ++x) {
@@ -288,24 +281,16 @@ TEST_CASE("interpolated shading of a polygon does not depend on its orientation 
     quad.normals = {glm::normalize(glm::vec3(-1, 0, 1)), glm::normalize(glm::vec3(0.2f, -0.9f, 1)),
                     glm::normalize(glm::vec3(1, 1, 0.5f)), {0, 0, 1}};
     const auto lights = std::tuple{directional_light<C>{{0, 0, 1}, C::gray_level(1)}};
-    using L = std::remove_const_t<decltype(lights)>;
     const material<C> matte = material<C>::coefficients(0, 1, 0, 0);
-    const glm::mat4 projection = glm::ortho(-1.0f, 1.0f, -1.0f, 1.0f, -1.0f, 1.0f);
     glm::mat4 quarter(0.0f); // exactly (x, y) -> (-y, x)
     quarter[0][1] = 1;
     quarter[1][0] = -1;
     quarter[2][2] = 1;
     quarter[3][3] = 1;
     const int size = 40;
-    const auto check = [&](auto interpolator) {
-        const auto render = [&](const glm::mat4& model_view) {
-            renderer<C, decltype(interpolator), lambert, L> r(lights);
-            r.options().view = {0, 0, size, size};
-            image<C> img(size, size, C::splat(-1));
-            r.draw({img.view(), {}}, quad, matte, model_view, projection);
-            return img;
-        };
-        const image<C> upright = render(glm::mat4(1)), rotated = render(quarter);
+    const auto check = [&]<class I>(I) {
+        const image<C> upright = draw_gray<I, lambert>(lights, quad, matte, size),
+                       rotated = draw_gray<I, lambert>(lights, quad, matte, size, quarter);
         int compared = 0, wrong = 0;
         float lo = 2, hi = -1;
         for (int py = 0; py < size; ++py)
