@@ -371,6 +371,33 @@ TEST_CASE("the rgba8 lane store writes exactly the passing lanes", "[simd_raster
         }
 }
 
+TEST_CASE("the rgba8 lane store in two rows writes exactly the passing lanes of each row", "[simd_raster][rgba8]") {
+    // walk_row_pairs' groups (16 AVX-512 lanes: 8 columns of a row, then the same columns of
+    // the next row); elsewhere the pairs do not apply and there is nothing to store this way
+    if constexpr (detail::row_pairs_apply<batch_f>) {
+        const auto words = stdx::rebind_simd_t<std::int32_t, batch_f>([](auto i) { return std::int32_t(0x01020300 + int(i)); });
+        constexpr int stride = 20;
+        for (const unsigned keep : {0xffffu, 0x0001u, 0x8000u, 0x0100u, 0x00ffu, 0xff00u, 0xa5c3u, 0x0000u}) {
+            INFO("keep " << keep);
+            rgba8 pixels[3 * stride];
+            for (int i = 0; i < 3 * stride; ++i) pixels[i] = rgba8{std::uint8_t(i), 7, 8, 9};
+            batch_f::mask_type pass(false);
+            for (std::size_t i = 0; i < batch_f::size(); ++i) pass[i] = (keep >> i) & 1u;
+            // the group's first pixels at column 1 of rows 0 and 1
+            detail::store_rgba8_lanes<batch_f>(detail::lane_rows<rgba8>{&pixels[1], &pixels[stride + 1]}, words, pass, false);
+            for (int i = 0; i < 3 * stride; ++i) {
+                const int row = i / stride, column = i % stride - 1; // column in the group
+                const int lane = row < 2 && column >= 0 && column < 8 ? row * 8 + column : -1;
+                const bool written = lane >= 0 && ((keep >> lane) & 1u);
+                const rgba8 expected = written ? rgba8{std::uint8_t(lane), 3, 2, 1} : rgba8{std::uint8_t(i), 7, 8, 9};
+                CHECK(pixels[i] == expected);
+            }
+        }
+    } else {
+        SUCCEED("no 16-lane AVX-512 batch: walk_row_pairs does not apply");
+    }
+}
+
 namespace {
 constexpr int rgba8_width = 97, rgba8_height = 61;
 

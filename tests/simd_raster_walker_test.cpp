@@ -4,6 +4,8 @@
 // bit against scalar_fragments (built without FMA contraction, as simd_raster_test.cpp).
 #include "simd_raster_common.hpp"
 
+#include <map>
+
 using namespace simd_raster_support;
 
 namespace {
@@ -260,3 +262,225 @@ TEST_CASE("SIMD walker: triangles too large for 32-bit lanes fall back to the sc
     compare_walk<depth_lequal>(m, m, s);
 }
 
+
+namespace {
+
+/// Triangles whose bounding boxes are 2 to 33 columns wide and 1 to 6 rows tall, corners off
+/// and on pixel centres, in both windings' shapes and overlapping (so one draw's own depth
+/// tests decide pixels): every box width and height of the rgba8 colour walk's pairs of rows
+/// (walk_row_pairs with 16 AVX-512 lanes, odd heights leaving the last pair's second row
+/// outside the box) and of its rows of whole and half batches.
+mesh small_boxes() {
+    mesh m;
+    int n = 0;
+    for (int width = 2; width <= 33; ++width)
+        for (int height = 1; height <= 6; ++height, ++n) {
+            const float x0 = 0.5f + float((n * 37) % (walk_width - 36)) + (n % 3 == 0 ? 0.25f : 0.0f);
+            const float y0 = 0.5f + float((n * 11) % (walk_height - 8));
+            const float z = float(n % 7) / 7.0f - 0.4f;
+            const float x1 = x0 + float(width) - (n % 2 ? 0.5f : 0.0f), y1 = y0 + float(height) - 0.5f;
+            if (n % 2)
+                add_triangle(m, at_pixel(x0, y0, z), at_pixel(x0, y1, -z), at_pixel(x1, y0, 0.2f));
+            else
+                add_triangle(m, at_pixel(x1, y1, z), at_pixel(x1, y0, 0.1f), at_pixel(x0, y1, -z));
+        }
+    return m;
+}
+
+/// A clearing Gouraud draw of `m` into an rgba8 target (and a depth target when
+/// s.with_depth) under Depth, tiled with `tile`-pixel tiles on one thread (each tile drawn in
+/// a tile store whose rows are `tile` pixels apart), with fragments F.
+template <class Depth, class F, class ScreenInterp = perspective_correct>
+std::pair<image<rgba8>, image<float>> render_rgba8_walk(const mesh& m, const walk_setup& s, unsigned tile) {
+    renderer<C, gouraud_shading, blinn_phong, all_lights, clamp_overflow, infinite_viewer, exact_math, ScreenInterp,
+             Depth, tiled_execution, F>
+        r(every_light_kind(), {}, {}, {}, {}, {}, tiled_execution{1, int(tile)});
+    r.options().view = s.view;
+    r.options().rule = s.rule;
+    std::pair<image<rgba8>, image<float>> f{image<rgba8>(walk_width, walk_height, rgba8{1, 2, 3, 4}),
+                                            image<float>(walk_width, walk_height, 0.375f)};
+    glm::mat4 model_view(1), projection(1);
+    if (s.perspective_camera) {
+        model_view = glm::translate(glm::mat4(1), glm::vec3(0.05f, 0.02f, -2.2f)) *
+                     glm::rotate(glm::mat4(1), 0.6f, glm::vec3(0.3f, 1.0f, 0.1f));
+        projection = glm::perspective(glm::radians(60.0f), 2.0f, 0.5f, 10.0f);
+    }
+    r.draw(render_target<rgba8>{f.first.view(), s.with_depth ? f.second.view() : image_view<float>{}}, m,
+           material<C>(C::gray_level(0.1f), C{{0.2f, 0.6f, 0.8f}}, C::gray_level(0.9f), 8.0f), model_view, projection,
+           clear_values<C>{C{{0.25f, 0.5f, 0.75f}}, s.clear_depth});
+    return f;
+}
+
+/// render_rgba8_walk with the native batch against scalar_fragments, byte for byte; returns
+/// how many pixels the draw changed from the clear colour.
+template <class Depth, class ScreenInterp = perspective_correct>
+int compare_rgba8_walk(const mesh& m, const walk_setup& s, unsigned tile) {
+    INFO("tile " << tile);
+    const auto reference = render_rgba8_walk<Depth, scalar_fragments, ScreenInterp>(m, s, tile);
+    const auto lanes = render_rgba8_walk<Depth, simd_fragments<>, ScreenInterp>(m, s, tile);
+    const std::size_t n = std::size_t(walk_width) * walk_height;
+    CHECK(std::memcmp(reference.first.data(), lanes.first.data(), n * sizeof(rgba8)) == 0);
+    CHECK(std::memcmp(reference.second.data(), lanes.second.data(), n * sizeof(float)) == 0);
+    const rgba8 clear = encode_rgba8(C{{0.25f, 0.5f, 0.75f}});
+    int changed = 0;
+    for (std::size_t i = 0; i < n; ++i) changed += !(reference.first.data()[i] == clear);
+    return changed;
+}
+
+} // namespace
+
+TEST_CASE("SIMD walker: Gouraud into rgba8 tile stores, pairs of rows and rows, every box width and height",
+          "[simd_raster][walker][rgba8]") {
+    // with 16 AVX-512 lanes boxes of 2 to 32 columns walk in groups of 8 columns by 2 rows
+    // where the store's rows are at least 16 pixels apart (tiles of 16 and 64; 128 is the
+    // whole target in one tile), in rows of 16 and 8 lanes where they are not (13)
+    STATIC_REQUIRE(detail::row_pairs_apply<stdx::fixed_size_simd<float, 16>> == false);
+#if defined(__AVX512F__)
+    STATIC_REQUIRE(detail::row_pairs_apply<batch_f> == (batch_f::size() == 16));
+#else
+    STATIC_REQUIRE_FALSE(detail::row_pairs_apply<batch_f>);
+#endif
+    const mesh boxes = small_boxes(), rects = span_rectangles(), fan = centre_fan(), soup = triangle_soup(31, 70);
+    for (const unsigned tile : {16u, 13u, 64u, 128u}) {
+        walk_setup s;
+        for (edge_rule rule : {edge_rule::top_left, edge_rule::bottom_left}) {
+            s.rule = rule;
+            INFO("rule " << int(rule));
+            s.clear_depth = 1.0f;
+            CHECK(compare_rgba8_walk<depth_less>(boxes, s, tile) > 1500);
+            CHECK(compare_rgba8_walk<depth_lequal>(rects, s, tile) > 600);
+            CHECK(compare_rgba8_walk<depth_always>(fan, s, tile) > 3000);
+        }
+        s.rule = edge_rule::top_left;
+        s.perspective_camera = true;
+        s.clear_depth = 0.6f; // the clear depth hides some pixels
+        CHECK(compare_rgba8_walk<depth_less>(soup, s, tile) > 500);
+        CHECK(compare_rgba8_walk<depth_greater>(soup, s, tile) > 100);
+        CHECK(compare_rgba8_walk<depth_less, screen_linear>(soup, s, tile) > 500);
+        s.with_depth = false;
+        CHECK(compare_rgba8_walk<depth_less>(boxes, s, tile) > 1000);
+        s.with_depth = true;
+        s.perspective_camera = false;
+        s.view = viewport{-20, 9, 120, 50, 0.2f, 0.9f};
+        s.clear_depth = 1.0f;
+        CHECK(compare_rgba8_walk<depth_lequal>(boxes, s, tile) > 800);
+    }
+}
+
+namespace {
+
+/// Pixel index -> the weights its passing fragment got, as a walk's chunk receives them.
+using fragment_record = std::map<std::ptrdiff_t, std::array<float, 3>>;
+
+/// walk_row_pairs against walk_lanes (rows of 16 lanes) on the same snapped triangles, called
+/// directly on a plain target with stale values around every triangle: small random triangles
+/// (boxes of 2 to 32 columns, 1 to 9 rows) crossing the edges of scissors narrower than the
+/// target, over a patterned depth buffer, with and without depth. Both walks must hand their
+/// chunks the same passing pixels with the same weights, write the same depths, and touch
+/// nothing outside the box (the scissor's rows and columns included). Returns the triangles
+/// compared (0 where the pairs do not apply).
+template <class B>
+int compare_row_pairs_with_rows() {
+    if constexpr (!detail::row_pairs_apply<B>) {
+        return 0;
+    } else {
+        using M = typename B::mask_type;
+        constexpr int width = 64, height = 40, lanes = int(B::size());
+        std::mt19937 rng(17);
+        std::uniform_real_distribution<float> corner_x(-4.0f, 68.0f), corner_y(-4.0f, 44.0f), size_x(0.5f, 33.0f),
+            size_y(0.5f, 9.0f), depth(0.0f, 1.0f);
+        int compared = 0, outside_scissor = 0, pair_fragments = 0;
+        for (int t = 0; t < 3000; ++t) {
+            raster_options options;
+            options.view = {0, 0, width, height, 0, 1};
+            detail::raster_context ctx = detail::make_context(options, width, height);
+            ctx.column_begin = t % 5;
+            ctx.column_end = width - t % 7;
+            ctx.row_begin = t % 4;
+            ctx.row_end = height - t % 9;
+            const float x = corner_x(rng), y = corner_y(rng), w = size_x(rng), h = size_y(rng);
+            const float u = std::uniform_real_distribution<float>(0.0f, 1.0f)(rng);
+            detail::window_vertex v[3] = {{x, y, depth(rng), 1.0f},
+                                          {t % 2 ? x + w : x + u * w, y + h, depth(rng), 0.5f},
+                                          {t % 3 ? x + w : x + (1 - u) * w, t % 2 ? y : y + h * u, depth(rng), 2.0f}};
+            detail::fixed_triangle tri;
+            std::int64_t cross;
+            if (!detail::snap_triangle(ctx, v, tri, cross)) continue;
+            if (tri.column_end - tri.column_begin < 2 || tri.column_end - tri.column_begin > 2 * lanes) continue;
+            const detail::triangle_walk walk = detail::make_triangle_walk(ctx, tri, v);
+            if (!detail::edges_fit_32(walk, tri, lanes, 1)) continue;
+            const bool with_depth = t % 4 != 3;
+            image<rgba8> colour_rows(width, height, rgba8{9, 9, 9, 9}), colour_pairs(width, height, rgba8{9, 9, 9, 9});
+            image<float> depth_rows(width, height), depth_pairs(width, height);
+            for (int py = 0; py < height; ++py)
+                for (int px = 0; px < width; ++px)
+                    depth_rows(px, py) = depth_pairs(px, py) = 0.2f + 0.15f * float((px * 7 + py * 3) % 5);
+            const auto target = [&](image<rgba8>& c, image<float>& d) {
+                return render_target<rgba8>{c.view(), with_depth ? d.view() : image_view<float>{}};
+            };
+            fragment_record rows, pairs;
+            const auto record = [](fragment_record& into, std::ptrdiff_t at, const std::array<B, 3>& wt, std::size_t i) {
+                into[at] = {wt[0][i], wt[1][i], wt[2][i]};
+            };
+            const auto walk_both = [&]<bool HasDepth>(std::bool_constant<HasDepth>) {
+                detail::walk_lanes<B, depth_less, perspective_correct, HasDepth>(
+                    ctx, walk, tri, target(colour_rows, depth_rows),
+                    [&](rgba8* p, const M& pass, const std::array<B, 3>& wt, bool) {
+                        for (std::size_t i = 0; i < B::size(); ++i)
+                            if (pass[i]) record(rows, p + i - colour_rows.data(), wt, i);
+                    });
+                detail::walk_row_pairs<B, depth_less, perspective_correct, HasDepth>(
+                    ctx, walk, tri, target(colour_pairs, depth_pairs),
+                    [&](detail::lane_rows<rgba8> p, const M& pass, const std::array<B, 3>& wt, bool) {
+                        for (std::size_t i = 0; i < B::size(); ++i)
+                            if (pass[i])
+                                record(pairs, i < B::size() / 2 ? p.first + i - colour_pairs.data()
+                                                                : p.second + (i - B::size() / 2) - colour_pairs.data(),
+                                       wt, i);
+                    });
+            };
+            if (with_depth)
+                walk_both(std::true_type{});
+            else
+                walk_both(std::false_type{});
+            INFO("triangle " << t << " box " << tri.column_begin << "-" << tri.column_end << " x " << tri.row_begin
+                             << "-" << tri.row_end);
+            CHECK(rows == pairs);
+            CHECK(std::memcmp(depth_rows.data(), depth_pairs.data(), sizeof(float) * width * height) == 0);
+            int stray = 0;
+            for (const auto& [at, weights] : pairs) {
+                const int px = int(at % width), py = int(at / width);
+                stray += px < tri.column_begin || px >= tri.column_end || py < tri.row_begin || py >= tri.row_end;
+            }
+            CHECK(stray == 0);
+            // depths outside the box: untouched
+            int changed_outside = 0;
+            for (int py = 0; py < height; ++py)
+                for (int px = 0; px < width; ++px)
+                    if (px < tri.column_begin || px >= tri.column_end || py < tri.row_begin || py >= tri.row_end)
+                        changed_outside += depth_pairs(px, py) != 0.2f + 0.15f * float((px * 7 + py * 3) % 5);
+            CHECK(changed_outside == 0);
+            // the walks store no colour themselves (the chunk does)
+            CHECK(std::memcmp(colour_pairs.data(), colour_rows.data(), sizeof(rgba8) * width * height) == 0);
+            ++compared;
+            pair_fragments += int(pairs.size());
+            // the triangle reaches past the scissor (a box cut by it: rows and columns beyond
+            // are inside the triangle, where a walk without its masks would write)
+            outside_scissor += tri.row_end == ctx.row_end || tri.column_end == ctx.column_end;
+        }
+        CHECK(outside_scissor > 100);
+        CHECK(pair_fragments > 20000);
+        return compared;
+    }
+}
+
+} // namespace
+
+TEST_CASE("SIMD walker: pairs of rows hand on exactly the fragments rows of lanes do, inside the box",
+          "[simd_raster][walker][rgba8]") {
+    const int compared = compare_row_pairs_with_rows<batch_f>();
+    if constexpr (detail::row_pairs_apply<batch_f>)
+        CHECK(compared > 1500);
+    else
+        CHECK(compared == 0);
+}

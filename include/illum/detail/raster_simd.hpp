@@ -176,6 +176,39 @@ ILLUM_ALWAYS_INLINE void store_rgba8_lanes(rgba8* pixel, const I& word, const ty
         if (pass[i]) std::memcpy(pixel + i, &value[i], sizeof(rgba8));
 }
 
+/// The pixels of a group of lanes in two rows (walk_lanes with RowPairs): lanes [0, L/2) at
+/// first + i, lanes [L/2, L) at second + i - L/2 (the next row's pixels at the same columns).
+template <class Pixel>
+struct lane_rows {
+    Pixel* first;
+    Pixel* second;
+};
+
+/// Whether walk_lanes can walk batch B in pairs of rows and store rgba8 pixels that way: 16
+/// native AVX-512 lanes, whose masked loads and stores touch only the lanes of their mask.
+template <class B>
+inline constexpr bool row_pairs_apply =
+#if defined(__AVX512F__)
+    B::size() == 16 && std::is_same_v<element_t<B>, float> && requires(const typename B::mask_type& m) {
+        static_cast<__mmask16>(std::experimental::__data(m));
+    };
+#else
+    false;
+#endif
+
+#if defined(__AVX512F__)
+/// store_rgba8_lanes for a group in two rows: two stores under the halves of the pass mask.
+template <class B, class I>
+    requires row_pairs_apply<B>
+ILLUM_ALWAYS_INLINE void store_rgba8_lanes(const lane_rows<rgba8>& pixel, const I& word,
+                                           const typename B::mask_type& pass, bool) noexcept {
+    const auto m = static_cast<__mmask16>(std::experimental::__data(pass));
+    const __m512i w = static_cast<__m512i>(word);
+    _mm512_mask_storeu_epi32(pixel.first, __mmask16(m & 0x00ffu), w);
+    _mm512_mask_storeu_epi32(pixel.second - 8, __mmask16(m & 0xff00u), w);
+}
+#endif
+
 /// Covered, depth-passed fragments waiting to be shaded together: their interpolated Phong
 /// varyings (eye-space position and unnormalised normal), one aligned array per component
 /// (structure of arrays: a batch loads each with one vector load), and where their colours
@@ -418,10 +451,10 @@ inline constexpr bool walks_in_lanes =
 /// extended by a batch of columns to the right) lies in [-2^29, 2^29], so lanes hold them
 /// exactly as 32-bit integers and their differences fit too. Edge values are linear in column
 /// and row, so the corners of that box bound them.
-inline bool edges_fit_32(const triangle_walk& walk, const fixed_triangle& tri, int lanes) noexcept {
+inline bool edges_fit_32(const triangle_walk& walk, const fixed_triangle& tri, int lanes, int extra_rows = 0) noexcept {
     constexpr std::int64_t limit = std::int64_t(1) << 29;
     const int columns[2] = {tri.column_begin, tri.column_end + lanes};
-    const int rows[2] = {tri.row_begin, tri.row_end - 1};
+    const int rows[2] = {tri.row_begin, tri.row_end - 1 + extra_rows};
     for (int k = 0; k < 3; ++k)
         for (int c : columns)
             for (int r : rows) {
@@ -434,8 +467,8 @@ inline bool edges_fit_32(const triangle_walk& walk, const fixed_triangle& tri, i
 /// Whether walk_lanes takes this triangle: its bounding box spans at least `min_columns`
 /// columns (narrower ones walk faster scalar) and its edge values fit 32-bit lanes.
 template <class B>
-bool lane_walk_applies(const triangle_walk& walk, const fixed_triangle& tri, int min_columns) noexcept {
-    return tri.column_end - tri.column_begin >= min_columns && edges_fit_32(walk, tri, int(B::size()));
+bool lane_walk_applies(const triangle_walk& walk, const fixed_triangle& tri, int min_columns, int extra_rows = 0) noexcept {
+    return tri.column_end - tri.column_begin >= min_columns && edges_fit_32(walk, tri, int(B::size()), extra_rows);
 }
 
 /// Walks the rows of a snapped triangle B::size() columns at a time (preconditions:
@@ -579,6 +612,109 @@ void walk_lanes(const raster_context& ctx, const triangle_walk& walk, const fixe
         rows(std::true_type{});
     else
         rows(std::false_type{});
+}
+
+/// walk_lanes for a bounding box of 2 to 2 B::size() columns in groups of B::size() / 2
+/// columns by 2 rows (preconditions: row_pairs_apply<B>, walks_in_lanes<Depth, Interp, B>,
+/// edges_fit_32(walk, tri, B::size(), 1), and the target's colour and depth rows at least
+/// B::size() pixels apart): lanes [0, h) are columns column .. column + h - 1 of a row, lanes
+/// [h, 2h) the same columns of the next row (h = B::size() / 2). Per lane the same edge
+/// values, fill rule, IEEE operations, depth test and write as walk_lanes, so the same pixels
+/// get the same values; for every group with a lane that passes, in pairs of rows and left to
+/// right, calls chunk(lane_rows{first pixel of the
+/// group's first row, its first pixel in the next row}, pass mask, weights, false). Depth and
+/// colour are read and written under masks (AVX-512's masked loads and stores touch no
+/// memory of lanes outside the mask): only pixels of the box's rows and columns. Edge values
+/// step in 32-bit lanes by a group of columns and by two rows, never past the box's last row
+/// (edges_fit_32 with one extra row bounds the second row of an odd box's last pair).
+template <class B, DepthTest Depth, Interpolation Interp, bool HasDepth, class Pixel, class Chunk>
+void walk_row_pairs(const raster_context& ctx, const triangle_walk& walk, const fixed_triangle& tri,
+                    const render_target<Pixel>& target, const Chunk& chunk) {
+    namespace stdx = std::experimental;
+    static_assert(row_pairs_apply<B>);
+    using I = stdx::rebind_simd_t<std::int32_t, B>;
+    using M = typename B::mask_type;
+    constexpr int lanes = int(B::size()), half = lanes / 2;
+    const B area(walk.area);
+    const B bias[3] = {B(float(walk.bias[0])), B(float(walk.bias[1])), B(float(walk.bias[2]))};
+    const std::array<B, 3> inv_w{B(walk.inv_w[0]), B(walk.inv_w[1]), B(walk.inv_w[2])};
+    const B z0(walk.z[0]), z1(walk.z[1]), z2(walk.z[2]);
+    const B depth_min(ctx.depth_min), depth_max(ctx.depth_max);
+
+    const I lane_col([](auto i) { return std::int32_t(i % half); });
+    const I lane_row([](auto i) { return std::int32_t(i / half); });
+    const B lane_col_f([](auto i) { return float(i % half); });
+    const B lane_row_f([](auto i) { return float(i / half); });
+    const M first_row = lane_row_f == B(0.0f), both_rows(true);
+    const int width = tri.column_end - tri.column_begin;
+    const int groups = (width + half - 1) / half; // 1 to 4 with 16 lanes
+    // the box's columns in its last group, and in its first (the last too when it is the only one)
+    const M last_inside = lane_col_f < B(float(width - (groups - 1) * half));
+    const M first_inside = groups == 1 ? last_inside : M(true);
+    I ev[3], two_rows[3], group_step[3];
+    for (int k = 0; k < 3; ++k) {
+        const std::int64_t row_step = walk.step_y[k] << walk.bits;
+        ev[k] = I(std::int32_t(walk.edge_at(k, tri.column_begin, tri.row_begin))) +
+                lane_col * I(std::int32_t(walk.column_step[k])) + lane_row * I(std::int32_t(row_step));
+        two_rows[k] = I(std::int32_t(row_step * 2));
+        group_step[k] = I(std::int32_t(walk.column_step[k] * half));
+    }
+
+    // one group from `column` in rows `row` and, if `second`, row + 1; `inside`: its lanes
+    // in the box; `g`: their exact edge values
+    const auto group = [&](int row, int column, bool second, const M& inside, const I (&g)[3]) ILLUM_LAMBDA_INLINE {
+        B f[3];
+        for (int k = 0; k < 3; ++k) f[k] = stdx::static_simd_cast<B>(g[k]);
+        // float(e) >= bias <=> e >= bias, as in walk_lanes
+        const M covered = f[0] >= bias[0] && f[1] >= bias[1] && f[2] >= bias[2] && inside;
+        if (stdx::none_of(covered)) return;
+        std::array<B, 3> b;
+        for (int k = 0; k < 3; ++k) {
+            where(!covered, f[k]) = area; // b_i = 1 where not covered: finite weights
+            b[k] = f[k] / area;
+        }
+        M pass = covered;
+        if constexpr (HasDepth) {
+            const B z = b[0] * z0 + b[1] * z1 + b[2] * z2;
+            const B clamped = clamp_depth_lanes(z, depth_min, depth_max);
+            // lane i >= half at next - half + i: the next row's pixel (rows at least a batch
+            // apart, so next - half is inside the image); without a next row its lanes are
+            // outside `inside` and touch nothing
+            float* here = target.depth.row(row) + column;
+            float* next = second ? target.depth.row(row + 1) + column - half : here;
+            B stored(0.0f);
+            where(inside && first_row, stored).copy_from(here, stdx::element_aligned);
+            where(inside && !first_row, stored).copy_from(next, stdx::element_aligned);
+            pass = pass && depth_lanes<Depth>::pass(clamped, stored);
+            if (stdx::none_of(pass)) return;
+            where(pass && first_row, clamped).copy_to(here, stdx::element_aligned);
+            where(pass && !first_row, clamped).copy_to(next, stdx::element_aligned);
+        }
+        Pixel* here = target.colour.row(row) + column;
+        chunk(lane_rows<Pixel>{here, second ? target.colour.row(row + 1) + column : here + half}, pass,
+              Interp::weights(b, inv_w), false);
+    };
+
+    for (int row = tri.row_begin;;) {
+        const bool second = row + 1 < tri.row_end;
+        const M rows_inside = second ? both_rows : first_row;
+        group(row, tri.column_begin, second, rows_inside && first_inside, ev);
+        if (groups > 1) {
+            I g[3];
+            for (int k = 0; k < 3; ++k) g[k] = ev[k] + group_step[k];
+            for (int j = 1, column = tri.column_begin + half;; ++j, column += half) {
+                if (j + 1 == groups) {
+                    group(row, column, second, rows_inside && last_inside, g);
+                    break;
+                }
+                group(row, column, second, rows_inside, g);
+                for (int k = 0; k < 3; ++k) g[k] += group_step[k];
+            }
+        }
+        row += 2;
+        if (row >= tri.row_end) break;
+        for (int k = 0; k < 3; ++k) ev[k] += two_rows[k];
+    }
 }
 
 /// The fill of batched_phong_program: raster.hpp's for_each_fragment (the same coverage,
@@ -842,7 +978,7 @@ struct colour_batch_fill {
                                                ? std::array<V, 2>{*vars[tri.slot[0]], *vars[tri.slot[0]]}
                                                : varying_range<V>::of(*vars[tri.slot[0]], *vars[tri.slot[1]], *vars[tri.slot[2]]);
             // the lane walk with batch W (B, or H: half of B's lanes)
-            const auto walk_with = [&]<class W>(std::type_identity<W>) {
+            const auto walk_with = [&]<class W, bool Pairs>(std::type_identity<W>, std::bool_constant<Pairs>) {
                 W corner[3][channels];
                 for (int j = 0; j < 3; ++j)
                     for (std::size_t ch = 0; ch < channels; ++ch) corner[j][ch] = W(vars[tri.slot[j]]->c[ch]);
@@ -891,9 +1027,9 @@ struct colour_batch_fill {
                 const auto lowest = lane_bound(0), highest = lane_bound(1);
                 // flat with its colour stored in lanes: a chunk too cheap for the early returns
                 constexpr bool skip_empty = !(kind == colour_fragment::triangle && (lane_colours || lane_words));
-                walk_lanes<W, Depth, Interp, HasDepth, skip_empty>(
-                    ctx, walk, tri, target,
-                    [&](Pixel* pixel, const typename W::mask_type& pass, const std::array<W, 3>& w, bool whole) {
+                static_assert(!Pairs || (lane_words && skip_empty && row_pairs_apply<W>));
+                using pixel_arg = std::conditional_t<Pairs, lane_rows<Pixel>, Pixel*>; // a group's pixels
+                const auto chunk = [&](pixel_arg pixel, const typename W::mask_type& pass, const std::array<W, 3>& w, bool whole) {
                         // channel ch of the varying v0 * w0 + v1 * w1 + v2 * w2, and within the
                         // corners' range
                         const auto unbounded = [&](std::size_t ch) {
@@ -924,17 +1060,23 @@ struct colour_batch_fill {
                                 store_rgba8_lanes<W>(pixel, flat, pass, whole);
                             }
                             return;
+                        } else {
+                            // element_aligned: rows of a B of e.g. 5 lanes are not vector aligned
+                            float value[channels][W::size()];
+                            for (std::size_t ch = 0; ch < channels; ++ch)
+                                varying(ch).copy_to(value[ch], stdx::element_aligned);
+                            for (std::size_t i = 0; i < W::size(); ++i) {
+                                if (!pass[i]) continue;
+                                V v;
+                                for (std::size_t ch = 0; ch < channels; ++ch) v.c[ch] = value[ch][i];
+                                pixel[i] = as_pixel<Pixel>(overflow.map(program.fragment(state, v)));
+                            }
                         }
-                        // element_aligned: rows of a B of e.g. 5 lanes are not vector aligned
-                        float value[channels][W::size()];
-                        for (std::size_t ch = 0; ch < channels; ++ch) varying(ch).copy_to(value[ch], stdx::element_aligned);
-                        for (std::size_t i = 0; i < W::size(); ++i) {
-                            if (!pass[i]) continue;
-                            V v;
-                            for (std::size_t ch = 0; ch < channels; ++ch) v.c[ch] = value[ch][i];
-                            pixel[i] = as_pixel<Pixel>(overflow.map(program.fragment(state, v)));
-                        }
-                    });
+                    };
+                if constexpr (Pairs)
+                    walk_row_pairs<W, Depth, Interp, HasDepth>(ctx, walk, tri, target, chunk);
+                else
+                    walk_lanes<W, Depth, Interp, HasDepth, skip_empty>(ctx, walk, tri, target, chunk);
             };
             // half a batch of columns: with the per-lane stores a whole batch was needed for the
             // lanes to pay (a quarter batch made the 200k-triangle sphere 13 % slower); with the
@@ -942,15 +1084,31 @@ struct colour_batch_fill {
             // spheres (1 thread, 6 rounds) and a quarter batch no better than half. Narrower
             // boxes try half_batch_t<B> by the same rule (4 to 7 columns with 16 lanes).
             constexpr int lanes = int(B::size());
+            // Gouraud into rgba8 with 16 AVX-512 lanes: a box of 2 to 32 columns in groups of
+            // 8 columns by 2 rows (walk_lanes' RowPairs; the boxes' covered pixels fill 21-28 %
+            // fewer groups than rows of 16 lanes and half batches do on the 20k / 200k spheres).
+            // A/B: Gouraud 20k 1.03x, 200k 1.06x-1.08x, 2 threads 1.03x / 1.06x; flat, whose
+            // group is one colour stored, lost 6-12 % to the second row's loads and stores and
+            // keeps rows (docs/speed.md "Session 28"). Rows of the target at least a batch
+            // apart, so the next row's address less half a batch stays in the image.
+            constexpr bool pair_rows = kind == colour_fragment::interpolated && std::is_same_v<Pixel, rgba8> &&
+                                       rgba8_lanes_apply<V, Overflow, B> && row_pairs_apply<B>;
+            if constexpr (pair_rows) {
+                if (target.colour.stride() >= lanes && (!HasDepth || target.depth.stride() >= lanes) &&
+                    tri.column_end - tri.column_begin <= 2 * lanes && lane_walk_applies<B>(walk, tri, 2, 1)) {
+                    walk_with(std::type_identity<B>{}, std::true_type{});
+                    return;
+                }
+            }
             if (lane_walk_applies<B>(walk, tri, lanes / 2)) {
-                walk_with(std::type_identity<B>{});
+                walk_with(std::type_identity<B>{}, std::false_type{});
                 return;
             }
             using H = half_batch_t<B>;
             if constexpr (!std::is_void_v<H>)
                 if constexpr (walks_in_lanes<Depth, Interp, H>)
                     if (tri.column_end - tri.column_begin < lanes / 2 && lane_walk_applies<H>(walk, tri, lanes / 4)) {
-                        walk_with(std::type_identity<H>{});
+                        walk_with(std::type_identity<H>{}, std::false_type{});
                         return;
                     }
         }
