@@ -371,20 +371,23 @@ TEST_CASE("the rgba8 lane store writes exactly the passing lanes", "[simd_raster
         }
 }
 
-TEST_CASE("the rgba8 lane store in two rows writes exactly the passing lanes of each row", "[simd_raster][rgba8]") {
-    // walk_row_pairs' groups (16 AVX-512 lanes: 8 columns of a row, then the same columns of
-    // the next row); elsewhere the pairs do not apply and there is nothing to store this way
-    if constexpr (detail::row_pairs_apply<batch_f>) {
-        const auto words = stdx::rebind_simd_t<std::int32_t, batch_f>([](auto i) { return std::int32_t(0x01020300 + int(i)); });
+namespace {
+/// store_rgba8_lanes of lane_rows with batch B (walk_row_pairs' groups: with 16 AVX-512 lanes,
+/// 8 columns of a row, then the same columns of the next row), every pixel of three rows
+/// checked; returns whether it applies to B.
+template <class B>
+bool check_two_row_store() {
+    if constexpr (detail::row_pairs_apply<B>) {
+        const auto words = stdx::rebind_simd_t<std::int32_t, B>([](auto i) { return std::int32_t(0x01020300 + int(i)); });
         constexpr int stride = 20;
         for (const unsigned keep : {0xffffu, 0x0001u, 0x8000u, 0x0100u, 0x00ffu, 0xff00u, 0xa5c3u, 0x0000u}) {
             INFO("keep " << keep);
             rgba8 pixels[3 * stride];
             for (int i = 0; i < 3 * stride; ++i) pixels[i] = rgba8{std::uint8_t(i), 7, 8, 9};
-            batch_f::mask_type pass(false);
-            for (std::size_t i = 0; i < batch_f::size(); ++i) pass[i] = (keep >> i) & 1u;
+            typename B::mask_type pass(false);
+            for (std::size_t i = 0; i < B::size(); ++i) pass[i] = (keep >> i) & 1u;
             // the group's first pixels at column 1 of rows 0 and 1
-            detail::store_rgba8_lanes<batch_f>(detail::lane_rows<rgba8>{&pixels[1], &pixels[stride + 1]}, words, pass, false);
+            detail::store_rgba8_lanes<B>(detail::lane_rows<rgba8>{&pixels[1], &pixels[stride + 1]}, words, pass, false);
             for (int i = 0; i < 3 * stride; ++i) {
                 const int row = i / stride, column = i % stride - 1; // column in the group
                 const int lane = row < 2 && column >= 0 && column < 8 ? row * 8 + column : -1;
@@ -393,9 +396,21 @@ TEST_CASE("the rgba8 lane store in two rows writes exactly the passing lanes of 
                 CHECK(pixels[i] == expected);
             }
         }
+        return true;
     } else {
-        SUCCEED("no 16-lane AVX-512 batch: walk_row_pairs does not apply");
+        return false;
     }
+}
+} // namespace
+
+TEST_CASE("the rgba8 lane store in two rows writes exactly the passing lanes of each row", "[simd_raster][rgba8]") {
+    // the pairs apply exactly to 16 native AVX-512 lanes
+#if defined(__AVX512F__)
+    CHECK(check_two_row_store<batch_f>() == (batch_f::size() == 16));
+#else
+    CHECK_FALSE(check_two_row_store<batch_f>());
+#endif
+    CHECK_FALSE(check_two_row_store<stdx::fixed_size_simd<float, 16>>());
 }
 
 namespace {
