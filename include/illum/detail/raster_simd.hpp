@@ -471,6 +471,35 @@ bool lane_walk_applies(const triangle_walk& walk, const fixed_triangle& tri, int
     return tri.column_end - tri.column_begin >= min_columns && edges_fit_32(walk, tri, int(B::size()), extra_rows);
 }
 
+/// The lane walks' coverage from exact edge values as floats `f`: float(e) >= bias <=> e >=
+/// bias (bias is 0 or 1, both exact, and the conversion is monotonic).
+template <class B>
+ILLUM_ALWAYS_INLINE typename B::mask_type lane_covered(const std::array<B, 3>& f, const B (&bias)[3]) noexcept {
+    return f[0] >= bias[0] && f[1] >= bias[1] && f[2] >= bias[2];
+}
+
+/// The lane walks' barycentrics b_i = float(e_i) / area from edge values `f` (floats of the
+/// exact integers), with e_i = area (b_i = 1) in lanes not covered: finite, positive weight
+/// sums there.
+template <class B>
+ILLUM_ALWAYS_INLINE std::array<B, 3> lane_barycentrics(const std::array<B, 3>& f, const typename B::mask_type& covered,
+                                                       const B& area) noexcept {
+    std::array<B, 3> b;
+    for (int k = 0; k < 3; ++k) {
+        B e = f[k];
+        where(!covered, e) = area;
+        b[k] = e / area;
+    }
+    return b;
+}
+
+/// The lane walks' depth b0 z0 + b1 z1 + b2 z2 (in that order), clamped to [lo, hi].
+template <class B>
+ILLUM_ALWAYS_INLINE B lane_depth(const std::array<B, 3>& b, const std::array<B, 3>& z, const B& lo,
+                                 const B& hi) noexcept {
+    return clamp_depth_lanes(b[0] * z[0] + b[1] * z[1] + b[2] * z[2], lo, hi);
+}
+
 /// Walks the rows of a snapped triangle B::size() columns at a time (preconditions:
 /// walks_in_lanes<Depth, Interp, B> and edges_fit_32(walk, tri, B::size())): per lane the exact
 /// integer edge values and fill rule of for_each_fragment, the same IEEE operations for
@@ -512,7 +541,7 @@ void walk_lanes(const raster_context& ctx, const triangle_walk& walk, const fixe
     const B area(walk.area);
     const B bias[3] = {B(float(walk.bias[0])), B(float(walk.bias[1])), B(float(walk.bias[2]))};
     const std::array<B, 3> inv_w{B(walk.inv_w[0]), B(walk.inv_w[1]), B(walk.inv_w[2])};
-    const B z0(walk.z[0]), z1(walk.z[1]), z2(walk.z[2]);
+    const std::array<B, 3> z{B(walk.z[0]), B(walk.z[1]), B(walk.z[2])};
     const B depth_min(ctx.depth_min), depth_max(ctx.depth_max);
     // a worker's tile store: every batch may be read and written back whole (past the span, the
     // store's next row or its padding, which nothing else touches while the tile is drawn)
@@ -523,28 +552,20 @@ void walk_lanes(const raster_context& ctx, const triangle_walk& walk, const fixe
     const auto group = [&]<bool Exact>(std::bool_constant<Exact>, int row, int column, int n,
                                        const I (&ev)[3]) ILLUM_LAMBDA_INLINE {
         const bool whole = n == lanes || overrun_rewritable;
-        B f[3];
+        std::array<B, 3> f;
         for (int k = 0; k < 3; ++k) f[k] = stdx::static_simd_cast<B>(ev[k]);
         const auto inside = lane_column < B(float(n)); // columns of the span
         auto covered = inside;
         if constexpr (!Exact) {
-            // exact edge values as floats: float(e) >= bias <=> e >= bias (bias is 0 or 1,
-            // both exact, and the conversion is monotonic)
-            covered = f[0] >= bias[0] && f[1] >= bias[1] && f[2] >= bias[2];
+            covered = lane_covered(f, bias);
             if (n < lanes) covered = covered && inside;
             if constexpr (SkipEmpty)
                 if (stdx::none_of(covered)) return;
         }
-        // lanes not covered get e_i = area (b_i = 1): finite, positive weight sums
-        std::array<B, 3> b;
-        for (int k = 0; k < 3; ++k) {
-            where(!covered, f[k]) = area;
-            b[k] = f[k] / area;
-        }
+        const std::array<B, 3> b = lane_barycentrics(f, covered, area);
         auto pass = covered;
         if constexpr (HasDepth) {
-            const B z = b[0] * z0 + b[1] * z1 + b[2] * z2;
-            const B clamped = clamp_depth_lanes(z, depth_min, depth_max);
+            const B clamped = lane_depth(b, z, depth_min, depth_max);
             float* depth = target.depth.row(row) + column;
             // unless whole (see above), a masked load and store: lanes past the span neither
             // read nor write memory
@@ -638,7 +659,7 @@ void walk_row_pairs(const raster_context& ctx, const triangle_walk& walk, const 
     const B area(walk.area);
     const B bias[3] = {B(float(walk.bias[0])), B(float(walk.bias[1])), B(float(walk.bias[2]))};
     const std::array<B, 3> inv_w{B(walk.inv_w[0]), B(walk.inv_w[1]), B(walk.inv_w[2])};
-    const B z0(walk.z[0]), z1(walk.z[1]), z2(walk.z[2]);
+    const std::array<B, 3> z{B(walk.z[0]), B(walk.z[1]), B(walk.z[2])};
     const B depth_min(ctx.depth_min), depth_max(ctx.depth_max);
 
     const I lane_col([](auto i) { return std::int32_t(i % half); });
@@ -663,20 +684,14 @@ void walk_row_pairs(const raster_context& ctx, const triangle_walk& walk, const 
     // one group from `column` in rows `row` and, if `second`, row + 1; `inside`: its lanes
     // in the box; `g`: their exact edge values
     const auto group = [&](int row, int column, bool second, const M& inside, const I (&g)[3]) ILLUM_LAMBDA_INLINE {
-        B f[3];
+        std::array<B, 3> f;
         for (int k = 0; k < 3; ++k) f[k] = stdx::static_simd_cast<B>(g[k]);
-        // float(e) >= bias <=> e >= bias, as in walk_lanes
-        const M covered = f[0] >= bias[0] && f[1] >= bias[1] && f[2] >= bias[2] && inside;
+        const M covered = lane_covered(f, bias) && inside;
         if (stdx::none_of(covered)) return;
-        std::array<B, 3> b;
-        for (int k = 0; k < 3; ++k) {
-            where(!covered, f[k]) = area; // b_i = 1 where not covered: finite weights
-            b[k] = f[k] / area;
-        }
+        const std::array<B, 3> b = lane_barycentrics(f, covered, area);
         M pass = covered;
         if constexpr (HasDepth) {
-            const B z = b[0] * z0 + b[1] * z1 + b[2] * z2;
-            const B clamped = clamp_depth_lanes(z, depth_min, depth_max);
+            const B clamped = lane_depth(b, z, depth_min, depth_max);
             // lane i >= half at next - half + i: the next row's pixel (rows at least a batch
             // apart, so next - half is inside the image); without a next row its lanes are
             // outside `inside` and touch nothing
