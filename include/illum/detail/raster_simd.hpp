@@ -176,16 +176,17 @@ ILLUM_ALWAYS_INLINE void store_rgba8_lanes(rgba8* pixel, const I& word, const ty
         if (pass[i]) std::memcpy(pixel + i, &value[i], sizeof(rgba8));
 }
 
-/// The pixels of a group of lanes in two rows (walk_lanes with RowPairs): lanes [0, L/2) at
-/// first + i, lanes [L/2, L) at second + i - L/2 (the next row's pixels at the same columns).
+/// The pixels of a group of lanes in two rows (walk_row_pairs): lanes [0, L/2) at first + i,
+/// lanes [L/2, L) at second + i - L/2 (the next row's pixels at the same columns).
 template <class Pixel>
 struct lane_rows {
     Pixel* first;
     Pixel* second;
 };
 
-/// Whether walk_lanes can walk batch B in pairs of rows and store rgba8 pixels that way: 16
-/// native AVX-512 lanes, whose masked loads and stores touch only the lanes of their mask.
+/// Whether walk_row_pairs walks batch B in pairs of rows (and store_rgba8_lanes stores rgba8
+/// pixels that way): 16 native AVX-512 lanes, whose masked loads and stores touch only the
+/// lanes of their mask.
 template <class B>
 inline constexpr bool row_pairs_apply =
 #if defined(__AVX512F__)
@@ -465,7 +466,8 @@ inline bool edges_fit_32(const triangle_walk& walk, const fixed_triangle& tri, i
 }
 
 /// Whether walk_lanes takes this triangle: its bounding box spans at least `min_columns`
-/// columns (narrower ones walk faster scalar) and its edge values fit 32-bit lanes.
+/// columns (narrower ones walk faster scalar) and its edge values fit 32-bit lanes
+/// (edges_fit_32, with `extra_rows` rows below the box: 1 for walk_row_pairs).
 template <class B>
 bool lane_walk_applies(const triangle_walk& walk, const fixed_triangle& tri, int min_columns, int extra_rows = 0) noexcept {
     return tri.column_end - tri.column_begin >= min_columns && edges_fit_32(walk, tri, int(B::size()), extra_rows);
@@ -635,15 +637,15 @@ void walk_lanes(const raster_context& ctx, const triangle_walk& walk, const fixe
         rows(std::false_type{});
 }
 
-/// walk_lanes for a bounding box of 2 to 2 B::size() columns in groups of B::size() / 2
+/// walk_lanes' walk for a bounding box of 2 to 2 * B::size() columns, in groups of B::size() / 2
 /// columns by 2 rows (preconditions: row_pairs_apply<B>, walks_in_lanes<Depth, Interp, B>,
 /// edges_fit_32(walk, tri, B::size(), 1), and the target's colour and depth rows at least
 /// B::size() pixels apart): lanes [0, h) are columns column .. column + h - 1 of a row, lanes
 /// [h, 2h) the same columns of the next row (h = B::size() / 2). Per lane the same edge
 /// values, fill rule, IEEE operations, depth test and write as walk_lanes, so the same pixels
 /// get the same values; for every group with a lane that passes, in pairs of rows and left to
-/// right, calls chunk(lane_rows{first pixel of the
-/// group's first row, its first pixel in the next row}, pass mask, weights, false). Depth and
+/// right, calls chunk(lane_rows{the group's first pixel in its first row, its first pixel in
+/// the next row}, pass mask, weights, false). Depth and
 /// colour are read and written under masks (AVX-512's masked loads and stores touch no
 /// memory of lanes outside the mask): only pixels of the box's rows and columns. Edge values
 /// step in 32-bit lanes by a group of columns and by two rows, never past the box's last row
@@ -692,9 +694,9 @@ void walk_row_pairs(const raster_context& ctx, const triangle_walk& walk, const 
         M pass = covered;
         if constexpr (HasDepth) {
             const B clamped = lane_depth(b, z, depth_min, depth_max);
-            // lane i >= half at next - half + i: the next row's pixel (rows at least a batch
-            // apart, so next - half is inside the image); without a next row its lanes are
-            // outside `inside` and touch nothing
+            // lane i >= half at next + i: `next` is the next row's pixel less half a batch
+            // (inside the image, as rows are at least a batch apart); without a next row those
+            // lanes are outside `inside` and touch nothing
             float* here = target.depth.row(row) + column;
             float* next = second ? target.depth.row(row + 1) + column - half : here;
             B stored(0.0f);
@@ -1100,12 +1102,12 @@ struct colour_batch_fill {
             // boxes try half_batch_t<B> by the same rule (4 to 7 columns with 16 lanes).
             constexpr int lanes = int(B::size());
             // Gouraud into rgba8 with 16 AVX-512 lanes: a box of 2 to 32 columns in groups of
-            // 8 columns by 2 rows (walk_lanes' RowPairs; the boxes' covered pixels fill 21-28 %
-            // fewer groups than rows of 16 lanes and half batches do on the 20k / 200k spheres).
-            // A/B: Gouraud 20k 1.03x, 200k 1.06x-1.08x, 2 threads 1.03x / 1.06x; flat, whose
-            // group is one colour stored, lost 6-12 % to the second row's loads and stores and
-            // keeps rows (docs/speed.md "Session 28"). Rows of the target at least a batch
-            // apart, so the next row's address less half a batch stays in the image.
+            // 8 columns by 2 rows (walk_row_pairs; the boxes' covered pixels fill 21-28 % fewer
+            // groups than rows of 16 lanes and half batches do on the 20k / 200k spheres).
+            // A/B: Gouraud 20k 1.055x, 200k 1.11x, 2 threads 1.06x / 1.10x; flat, whose group
+            // is one colour stored, lost 2-12 % to the second row's loads and stores and keeps
+            // rows (docs/speed.md "Session 28"). Rows of the target at least a batch apart, so
+            // the next row's address less half a batch stays in the image.
             constexpr bool pair_rows = kind == colour_fragment::interpolated && std::is_same_v<Pixel, rgba8> &&
                                        rgba8_lanes_apply<V, Overflow, B> && row_pairs_apply<B>;
             if constexpr (pair_rows) {
