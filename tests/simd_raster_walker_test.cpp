@@ -1,7 +1,9 @@
-// Tests of the SIMD pixel walker (detail/raster_simd.hpp's walk_lanes through simd_fragments):
+// Tests of the SIMD pixel walkers (detail/raster_simd.hpp's walk_lanes through simd_fragments):
 // spans of every width up to the last column, edges through pixel centres under both fill
 // rules, every depth test, viewports, and the scalar fallback for huge triangles, each bit for
-// bit against scalar_fragments (built without FMA contraction, as simd_raster_test.cpp).
+// bit against scalar_fragments (built without FMA contraction, as simd_raster_test.cpp); and
+// walk_row_pairs (Gouraud into rgba8 in groups of 8 columns by 2 rows with 16 AVX-512 lanes)
+// through rgba8 tile stores and directly against walk_lanes.
 #include "simd_raster_common.hpp"
 
 #include <map>

@@ -1,4 +1,4 @@
-// Internals of simd_raster.hpp: the SIMD span walker (covered, depth-passed pixels a batch of columns at a time, exactly as for_each_fragment finds them), the Phong fragment queue shaded a batch at a time, and the batched fills and raster programs of Phong and of colour-varying interpolators (Gouraud, flat).
+// Internals of simd_raster.hpp: the SIMD span walkers (covered, depth-passed pixels a batch of columns at a time, or for Gouraud into rgba8 with AVX-512 half a batch of columns in two rows, exactly as for_each_fragment finds them), the Phong fragment queue shaded a batch at a time, and the batched fills and raster programs of Phong and of colour-varying interpolators (Gouraud, flat).
 #pragma once
 
 #include <array>
