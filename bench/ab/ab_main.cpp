@@ -10,18 +10,12 @@
 #include <malloc.h>
 #include <vector>
 
-namespace side_a {
-void* open(const char* name);
-double median_ms(void* f, int frames);
-std::uint64_t image_hash(void* f);
-void close(void* f);
-} // namespace side_a
-namespace side_b {
-void* open(const char* name);
-double median_ms(void* f, int frames);
-std::uint64_t image_hash(void* f);
-void close(void* f);
-} // namespace side_b
+#define ILLUM_AB_SIDE side_a
+#include "ab_side.hpp"
+#undef ILLUM_AB_SIDE
+#define ILLUM_AB_SIDE side_b
+#include "ab_side.hpp"
+#undef ILLUM_AB_SIDE
 
 namespace {
 double median(std::vector<double> v) {

@@ -3,6 +3,11 @@
 // Compiled once per side with -Dillum=illum_<side> -Dpeer=peer_<side> -DILLUM_AB_SIDE=side_<side>,
 // so two versions of the header-only library live in one binary (bench/ab/ab_main.cpp) and
 // their frames can be timed alternately in one process, under the same machine conditions.
+#ifndef ILLUM_AB_SIDE
+#error "compile with -DILLUM_AB_SIDE=<namespace of this side's entry points>"
+#endif
+
+#include "ab_side.hpp"
 #include "peer.hpp"
 
 #include <illum/execution.hpp>
@@ -17,10 +22,6 @@
 #include <type_traits>
 #include <utility>
 #include <vector>
-
-#ifndef ILLUM_AB_SIDE
-#error "compile with -DILLUM_AB_SIDE=<namespace of this side's entry points>"
-#endif
 
 namespace {
 
@@ -137,13 +138,11 @@ std::unique_ptr<frame_source> make_frame(std::string_view name) {
 
 namespace ILLUM_AB_SIDE {
 
-/// The scene's frame source with one frame drawn (untimed), or nullptr for an unknown name.
 void* open(const char* name) {
     std::unique_ptr<frame_source> f = make_frame(name);
     if (f) f->frame_ms();
     return f.release();
 }
-/// The median wall-clock ms of `frames` frames.
 double median_ms(void* f, int frames) {
     std::vector<double> t(std::size_t(frames > 0 ? frames : 1));
     for (double& x : t) x = static_cast<frame_source*>(f)->frame_ms();
