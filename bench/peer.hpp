@@ -819,6 +819,65 @@ struct illum_config {
     }
 };
 
+/// The sphere mesh of tessellation t (tess_20k, or tess_200k when t has its stacks), built once
+/// per process: the benchmarks' frames share it.
+inline const illum::mesh& sphere_mesh(const tessellation& t) {
+    static const illum::mesh m20k = uv_sphere(tess_20k.stacks, tess_20k.slices);
+    static const illum::mesh m200k = uv_sphere(tess_200k.stacks, tess_200k.slices);
+    return t.stacks == tess_200k.stacks ? m200k : m20k;
+}
+
+/// Issue 7's frame (speed_bench, and scripts/ab.sh's A/B of two library versions): a clearing
+/// draw (colour black and depth 1, as glClear, then the sphere) into Pixel colour (rgb_f, or
+/// rgba8 quantised as each tile streams out) and float depth (stored, or discarded: After), at
+/// 1920x1080 with tiled_execution{threads}; Blinn-Phong, infinite viewer, back faces culled,
+/// depth LESS, HDR kept, float.
+template <class Interp, class Fragments, class Math, class Pixel = illum::rgb_f,
+          illum::depth_store After = illum::depth_store::keep>
+class speed_frame {
+public:
+    static constexpr int width = 1920, height = 1080;
+
+    speed_frame(const tessellation& t, light_setup lights, unsigned threads)
+        : scene_(with_lights(lights)), mesh_(sphere_mesh(t)),
+          renderer_(illum_lights<float>(scene_), {}, {}, make_math<Math>(scene_), {}, {},
+                    illum::tiled_execution{threads}),
+          material_(scene_.material<float>()), model_view_(scene_.model_view()),
+          projection_(scene_.projection(width, height)) {
+        renderer_.options().view = {0, 0, width, height};
+        renderer_.options().cull = illum::cull_mode::back;
+    }
+
+    /// One frame.
+    void draw() {
+        renderer_.draw({colour_.view(), depth_.view(), After}, mesh_, material_, model_view_, projection_,
+                       illum::clear_values<colour_type>{colour_type::zero(), 1.0f});
+    }
+
+    const illum::image<Pixel>& colour() const noexcept { return colour_; }
+    const illum::image<float>& depth() const noexcept { return depth_; }
+    const illum::mesh& mesh() const noexcept { return mesh_; }
+
+private:
+    using colour_type = illum::rgb_f;
+    using lights_type = decltype(illum_lights<float>(std::declval<const scene&>()));
+    static scene with_lights(light_setup lights) {
+        scene s;
+        s.lights = lights;
+        return s;
+    }
+
+    scene scene_;
+    const illum::mesh& mesh_;
+    illum::renderer<colour_type, Interp, illum::blinn_phong, lights_type, illum::keep_hdr, illum::infinite_viewer,
+                    Math, illum::perspective_correct, illum::depth_less, illum::tiled_execution, Fragments>
+        renderer_;
+    illum::material<colour_type> material_;
+    glm::mat4 model_view_, projection_;
+    illum::image<Pixel> colour_{width, height, Pixel{}};
+    illum::image<float> depth_{width, height, 1.0f};
+};
+
 /// illum's renderer drawing the scene into its own colour (rgb<T>, HDR) and depth images.
 template <class Config>
 class illum_scene_renderer {

@@ -31,43 +31,21 @@
 
 namespace {
 
-const illum::mesh& sphere_mesh(const peer::tessellation& t) {
-    static const illum::mesh m20k = peer::uv_sphere(peer::tess_20k.stacks, peer::tess_20k.slices);
-    static const illum::mesh m200k = peer::uv_sphere(peer::tess_200k.stacks, peer::tess_200k.slices);
-    return t.stacks == peer::tess_200k.stacks ? m200k : m20k;
-}
-
-/// Pixel: the colour target's pixels, rgb_f (as shaded, 12 bytes) or rgba8 (quantised as each
+/// peer::speed_frame with Pixel colour: rgb_f (as shaded, 12 bytes) or rgba8 (quantised as each
 /// tile streams out, 4 bytes: the format llvmpipe renders and OSMesa copies out).
 template <class Interp, class Fragments, class Math, class Pixel = illum::rgb_f,
           illum::depth_store After = illum::depth_store::keep>
 void frame(benchmark::State& state, peer::tessellation t, peer::light_setup lights, unsigned threads) {
-    using C = illum::rgb_f;
-    constexpr int width = 1920, height = 1080;
-    peer::scene s;
-    s.lights = lights;
-    const illum::mesh& m = sphere_mesh(t);
-    using L = decltype(peer::illum_lights<float>(s));
-    illum::renderer<C, Interp, illum::blinn_phong, L, illum::keep_hdr, illum::infinite_viewer, Math,
-                    illum::perspective_correct, illum::depth_less, illum::tiled_execution, Fragments>
-        r(peer::illum_lights<float>(s), {}, {}, peer::make_math<Math>(s), {}, {}, illum::tiled_execution{threads});
-    r.options().view = {0, 0, width, height};
-    r.options().cull = illum::cull_mode::back;
-    illum::image<Pixel> colour(width, height, Pixel{});
-    illum::image<float> depth(width, height, 1.0f);
-    const illum::material<C> mat = s.material<float>();
-    const glm::mat4 model_view(s.model_view()), projection(s.projection(width, height));
-    const illum::clear_values<C> clear{C::zero(), 1.0f};
-    const auto one = [&] { r.draw({colour.view(), depth.view(), After}, m, mat, model_view, projection, clear); };
-    one();
+    peer::speed_frame<Interp, Fragments, Math, Pixel, After> f(t, lights, threads);
+    f.draw();
     for (auto _ : state) {
-        one();
-        benchmark::DoNotOptimize(colour.data());
+        f.draw();
+        benchmark::DoNotOptimize(f.colour().data());
         benchmark::ClobberMemory();
     }
     state.counters["ms_per_frame"] =
         benchmark::Counter(1e-3, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-    state.counters["triangles"] = double(m.triangle_count());
+    state.counters["triangles"] = double(f.mesh().triangle_count());
     state.counters["threads"] = double(threads);
 }
 

@@ -27,17 +27,11 @@ void set_counters(benchmark::State& state, resolution r, std::size_t triangles) 
     state.counters["triangles"] = double(triangles);
 }
 
-const illum::mesh& sphere_mesh(const peer::tessellation& t) {
-    static const illum::mesh m20k = peer::uv_sphere(peer::tess_20k.stacks, peer::tess_20k.slices);
-    static const illum::mesh m200k = peer::uv_sphere(peer::tess_200k.stacks, peer::tess_200k.slices);
-    return t.stacks == peer::tess_200k.stacks ? m200k : m20k;
-}
-
 template <class Config>
 void renderer_frame(benchmark::State& state, resolution r, peer::tessellation t, peer::light_setup lights) {
     peer::scene s;
     s.lights = lights;
-    const illum::mesh& m = sphere_mesh(t);
+    const illum::mesh& m = peer::sphere_mesh(t);
     peer::illum_scene_renderer<Config> renderer(s, r.width, r.height, false);
     renderer.frame(m); // same first-frame exclusion as the peer
     for (auto _ : state) {
@@ -51,7 +45,7 @@ void renderer_frame(benchmark::State& state, resolution r, peer::tessellation t,
 void facade_frame(benchmark::State& state, resolution r, peer::tessellation t, peer::light_setup lights, bool flat) {
     peer::scene s;
     s.lights = lights;
-    const illum::mesh& m = sphere_mesh(t);
+    const illum::mesh& m = peer::sphere_mesh(t);
     auto gl = std::make_unique<illum::gl::context<8>>(r.width, r.height);
     peer::configure_facade(*gl, s, flat, m, false);
     peer::facade_frame(*gl, m);

@@ -16,10 +16,11 @@
 #           variant simd_fast_pow or simd_fast_pow_rgba8 (glsl_blinn_phong also simd2_fast_pow and
 #           simd2_fast_pow_rgba8), as speed_bench names them; default: Gouraud and flat into rgba8,
 #           1 light, both spheres, 1 thread, and Phong 8 lights two batches a call into rgba8 on 20k
-# Defaults: ROUNDS 20, FRAMES 10. Environment: BUILD_DIR (default build/ab), CXX (default g++).
-# Both sides are built from this checkout's bench/ab/ab_side.cpp and bench/peer.hpp with
-# speed_bench's flags (-O3 -march=native -ffp-contract=off, GCC's inline limits raised); a
-# revision whose API the scenes do not match fails to compile. About 1-3 minutes to build.
+# Defaults: ROUNDS 20, FRAMES 10. Environment: BUILD_DIR (default build/ab, relative to the
+# checkout), CXX (default g++). Both sides are built from this checkout's bench/ab/ab_side.cpp
+# and bench/peer.hpp by bench/ab/CMakeLists.txt, with speed_bench's flags (Release, -march=native
+# -ffp-contract=off, GCC's inline limits raised: cmake/illum_native_simd.cmake); a revision whose
+# API the scenes do not match fails to compile. About 1-3 minutes to build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 rounds=20
@@ -49,6 +50,8 @@ headers() {
   else
     git archive "$1" include | tar -x -C "$2" --strip-components=1
   fi
+  # newer than the last build's objects (git archive keeps the commit's times): always rebuilt
+  find "$2" -type f -exec touch {} +
 }
 headers "$1" "$out/a"
 headers "$2" "$out/b"
@@ -61,19 +64,9 @@ if (( ${#scenes[@]} == 0 )); then
           uv20k/mix8/glsl_blinn_phong/t1/simd2_fast_pow_rgba8)
 fi
 
-flags=(-std=c++20 -O3 -DNDEBUG -march=native -ffp-contract=off -Wall -Wextra -Ibench)
-if "$cxx" --version | grep -q "g++\|GCC"; then
-  flags+=(--param=max-inline-insns-single=2000 --param=max-inline-insns-auto=400 --param=inline-unit-growth=1000
-          --param=large-function-growth=1000 --param=early-inlining-insns=200 --param=max-inline-insns-small=200
-          -Wno-uninitialized -Wno-maybe-uninitialized)
-fi
-side() {
-  "$cxx" "${flags[@]}" -I"$out/$1" -Dillum=illum_$1 -Dpeer=peer_$1 -DILLUM_AB_SIDE=side_$1 \
-         -c bench/ab/ab_side.cpp -o "$out/$1.o"
-}
-side a & pid_a=$!
-side b & pid_b=$!
-wait $pid_a
-wait $pid_b
-"$cxx" -std=c++20 -O2 -Wall -Wextra bench/ab/ab_main.cpp "$out/a.o" "$out/b.o" -o "$out/ab" -pthread
-"$out/ab" "$rounds" "$frames" "${scenes[@]}"
+# bench/ab/CMakeLists.txt: the two sides with speed_bench's flags (cmake/illum_native_simd.cmake)
+abs=$(cd "$out" && pwd)
+cmake -S bench/ab -B "$abs/build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER="$cxx" \
+      -DILLUM_AB_A="$abs/a" -DILLUM_AB_B="$abs/b" > "$out/cmake.log"
+cmake --build "$abs/build" -j "$(nproc)" > "$out/build.log" || { cat "$out/build.log" >&2; exit 1; }
+"$out/build/ab" "$rounds" "$frames" "${scenes[@]}"

@@ -1,5 +1,5 @@
-// One side of scripts/ab.sh's in-process A/B: speed_bench's frames (bench/peer.hpp's 1920x1080
-// sphere scenes, the same renderer configurations) against one copy of the library's headers.
+// One side of scripts/ab.sh's in-process A/B: speed_bench's frame itself (peer::speed_frame,
+// bench/peer.hpp: the 1920x1080 sphere scenes) against one copy of the library's headers.
 // Compiled once per side with -Dillum=illum_<side> -Dpeer=peer_<side> -DILLUM_AB_SIDE=side_<side>,
 // so two versions of the header-only library live in one binary (bench/ab/ab_main.cpp) and
 // their frames can be timed alternately in one process, under the same machine conditions.
@@ -31,32 +31,15 @@ struct frame_source {
     virtual std::uint64_t image_hash() const = 0;
 };
 
-const illum::mesh& sphere_mesh(bool big) {
-    static const illum::mesh m20k = peer::uv_sphere(peer::tess_20k.stacks, peer::tess_20k.slices);
-    static const illum::mesh m200k = peer::uv_sphere(peer::tess_200k.stacks, peer::tess_200k.slices);
-    return big ? m200k : m20k;
-}
-
-/// speed_bench.cpp's frame(): a clearing draw of the sphere into Pixel colour and float depth
-/// (kept), fast_pow_math, tiled_execution with `threads` threads.
+/// A timed peer::speed_frame (speed_bench's frame) with fast_pow_math and the depth stored.
 template <class Interp, class Fragments, class Pixel>
 class sphere_frame final : public frame_source {
 public:
-    sphere_frame(bool big, peer::light_setup lights, unsigned threads)
-        : scene_(make_scene(lights)), mesh_(sphere_mesh(big)),
-          renderer_(peer::illum_lights<float>(scene_), {}, {}, peer::make_math<illum::fast_pow_math>(scene_), {}, {},
-                    illum::tiled_execution{threads}),
-          material_(scene_.material<float>()), model_view_(scene_.model_view()),
-          projection_(scene_.projection(width, height)) {
-        renderer_.options().view = {0, 0, width, height};
-        renderer_.options().cull = illum::cull_mode::back;
-    }
+    sphere_frame(const peer::tessellation& t, peer::light_setup lights, unsigned threads) : frame_(t, lights, threads) {}
 
     double frame_ms() override {
-        const illum::clear_values<colour> clear{colour::zero(), 1.0f};
         const auto start = std::chrono::steady_clock::now();
-        renderer_.draw({colour_.view(), depth_.view(), illum::depth_store::keep}, mesh_, material_, model_view_,
-                       projection_, clear);
+        frame_.draw();
         return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     }
 
@@ -67,46 +50,29 @@ public:
             const auto* p = static_cast<const unsigned char*>(data);
             for (std::size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 1099511628211ull;
         };
-        add(colour_.data(), sizeof(Pixel) * std::size_t(width) * height);
-        add(depth_.data(), sizeof(float) * std::size_t(width) * height);
+        const std::size_t pixels = std::size_t(frame_.width) * std::size_t(frame_.height);
+        add(frame_.colour().data(), sizeof(Pixel) * pixels);
+        add(frame_.depth().data(), sizeof(float) * pixels);
         return h;
     }
 
 private:
-    using colour = illum::rgb_f;
-    static constexpr int width = 1920, height = 1080;
-    static peer::scene make_scene(peer::light_setup lights) {
-        peer::scene s;
-        s.lights = lights;
-        return s;
-    }
-    using lights_type = decltype(peer::illum_lights<float>(std::declval<peer::scene&>()));
-
-    peer::scene scene_;
-    const illum::mesh& mesh_;
-    illum::renderer<colour, Interp, illum::blinn_phong, lights_type, illum::keep_hdr, illum::infinite_viewer,
-                    illum::fast_pow_math, illum::perspective_correct, illum::depth_less, illum::tiled_execution,
-                    Fragments>
-        renderer_;
-    illum::image<Pixel> colour_{width, height, Pixel{}};
-    illum::image<float> depth_{width, height, 1.0f};
-    illum::material<colour> material_;
-    glm::mat4 model_view_, projection_;
+    peer::speed_frame<Interp, Fragments, illum::fast_pow_math, Pixel> frame_;
 };
 
 template <class Interp>
-std::unique_ptr<frame_source> with_variant(std::string_view variant, bool big, peer::light_setup lights,
-                                           unsigned threads) {
+std::unique_ptr<frame_source> with_variant(std::string_view variant, const peer::tessellation& t,
+                                           peer::light_setup lights, unsigned threads) {
     using simd = illum::simd_fragments<>;
     using simd2 = illum::simd_fragments<illum::batch_f, 2>;
-    if (variant == "simd_fast_pow") return std::make_unique<sphere_frame<Interp, simd, illum::rgb_f>>(big, lights, threads);
+    if (variant == "simd_fast_pow") return std::make_unique<sphere_frame<Interp, simd, illum::rgb_f>>(t, lights, threads);
     if (variant == "simd_fast_pow_rgba8")
-        return std::make_unique<sphere_frame<Interp, simd, illum::rgba8>>(big, lights, threads);
+        return std::make_unique<sphere_frame<Interp, simd, illum::rgba8>>(t, lights, threads);
     if constexpr (std::is_same_v<Interp, illum::phong_shading>) {
         if (variant == "simd2_fast_pow")
-            return std::make_unique<sphere_frame<Interp, simd2, illum::rgb_f>>(big, lights, threads);
+            return std::make_unique<sphere_frame<Interp, simd2, illum::rgb_f>>(t, lights, threads);
         if (variant == "simd2_fast_pow_rgba8")
-            return std::make_unique<sphere_frame<Interp, simd2, illum::rgba8>>(big, lights, threads);
+            return std::make_unique<sphere_frame<Interp, simd2, illum::rgba8>>(t, lights, threads);
     }
     return nullptr;
 }
@@ -125,12 +91,12 @@ std::unique_ptr<frame_source> make_frame(std::string_view name) {
     if ((mesh != "uv20k" && mesh != "uv200k") || (lights != "dir1" && lights != "mix8") || threads.size() != 2 ||
         threads[0] != 't' || (threads[1] != '1' && threads[1] != '2') || !name.empty())
         return nullptr;
-    const bool big = mesh == "uv200k";
+    const peer::tessellation& tess = mesh == "uv200k" ? peer::tess_200k : peer::tess_20k;
     const auto l = lights == "dir1" ? peer::light_setup::dir1 : peer::light_setup::mix8;
     const unsigned t = unsigned(threads[1] - '0');
-    if (mode == "gl_smooth") return with_variant<illum::gouraud_shading>(variant, big, l, t);
-    if (mode == "gl_flat") return with_variant<illum::flat_shading<>>(variant, big, l, t);
-    if (mode == "glsl_blinn_phong") return with_variant<illum::phong_shading>(variant, big, l, t);
+    if (mode == "gl_smooth") return with_variant<illum::gouraud_shading>(variant, tess, l, t);
+    if (mode == "gl_flat") return with_variant<illum::flat_shading<>>(variant, tess, l, t);
+    if (mode == "glsl_blinn_phong") return with_variant<illum::phong_shading>(variant, tess, l, t);
     return nullptr;
 }
 

@@ -1,0 +1,22 @@
+# scripts/ab.sh's build of the A/B driver, a project of its own: configure with ILLUM_AB_A and
+# ILLUM_AB_B, the directories holding each side's illum/ header tree. The two sides get
+# speed_bench's flags (illum_native_simd_options; Release: -O3).
+cmake_minimum_required(VERSION 3.25)
+project(illum_ab LANGUAGES CXX)
+if(NOT ILLUM_AB_A OR NOT ILLUM_AB_B)
+  message(FATAL_ERROR "set ILLUM_AB_A and ILLUM_AB_B to the two sides' include directories")
+endif()
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+find_package(glm CONFIG REQUIRED)
+include(${CMAKE_CURRENT_SOURCE_DIR}/../../cmake/illum_warnings.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/../../cmake/illum_native_simd.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/ab_targets.cmake)
+illum_ab_driver(ab ${ILLUM_AB_A} ${ILLUM_AB_B})
+foreach(target ab_a ab_b)
+  illum_native_simd_options(${target})
+endforeach()
+foreach(target ab ab_a ab_b)
+  illum_project_options(${target})
+endforeach()
