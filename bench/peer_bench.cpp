@@ -9,10 +9,10 @@
 // By default main() raises glibc's trim and mmap thresholds (mallopt) so llvmpipe's per-frame
 // scratch memory is not handed back to the kernel each frame; --peer_default_malloc keeps
 // glibc's defaults (that cost is measured and reported separately).
+#include "heap_settings.hpp"
 #include "peer.hpp"
 
 #include <benchmark/benchmark.h>
-#include <malloc.h>
 
 #include <cstdlib>
 #include <cstring>
@@ -96,19 +96,13 @@ int main(int argc, char** argv) {
             --argc;
             break;
         }
-    if (!default_malloc) {
-        // Keep freed scratch in the process: no trimming of the heap top, and large blocks from
-        // the heap instead of mmap/munmap per frame (setting one threshold disables glibc's
-        // dynamic adjustment, so both are set; 32 MiB is the largest mmap threshold allowed).
-        mallopt(M_TRIM_THRESHOLD, 1 << 30);
-        mallopt(M_MMAP_THRESHOLD, 32 << 20);
-    }
+    if (!default_malloc) bench_heap::keep_freed_memory();
     // no on-disk shader cache: every run compiles its shaders the same way (the first frame,
     // where that happens, is not timed anyway); an explicit setting in the environment wins
     setenv("MESA_SHADER_CACHE_DISABLE", "true", 0);
     const char* threads = std::getenv("LP_NUM_THREADS");
     benchmark::AddCustomContext("lp_num_threads", threads ? threads : "default (core count)");
-    benchmark::AddCustomContext("malloc", default_malloc ? "glibc defaults" : "mallopt trim=1GiB mmap=32MiB");
+    benchmark::AddCustomContext("malloc", default_malloc ? "glibc defaults" : bench_heap::description);
     benchmark::AddCustomContext("gl_renderer", [] {
         context();
         return peer::osmesa_renderer::renderer_name();

@@ -17,6 +17,7 @@
 // in each tile's store as always, but no depth is written to the target's depth view (a frame
 // of which only the image is wanted; llvmpipe, a GL depth buffer, always stores its depth).
 // glibc's heap trimming is off (mallopt, as peer_bench does for llvmpipe).
+#include "heap_settings.hpp"
 #include "peer.hpp"
 
 #include <illum/execution.hpp>
@@ -24,7 +25,6 @@
 #include <illum/simd_raster.hpp>
 
 #include <benchmark/benchmark.h>
-#include <malloc.h>
 
 #include <algorithm>
 #include <string>
@@ -83,8 +83,7 @@ void clear_only(benchmark::State& state, unsigned threads) {
 int main(int argc, char** argv) {
     // the same glibc settings peer_bench makes for llvmpipe: freed per-frame buffers (the
     // renderer's vertex and bin arrays) stay in the process instead of mmap/munmap each frame
-    mallopt(M_TRIM_THRESHOLD, 1 << 30);
-    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    bench_heap::keep_freed_memory();
     for (const auto& t : {peer::tess_20k, peer::tess_200k}) {
         using illum::exact_math, illum::fast_pow_math, illum::scalar_fragments;
         using simd = illum::simd_fragments<>;

@@ -7,8 +7,9 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <malloc.h>
 #include <vector>
+
+#include "heap_settings.hpp"
 
 #define ILLUM_AB_SIDE side_a
 #include "ab_side.hpp"
@@ -30,8 +31,7 @@ int main(int argc, char** argv) {
         return 2;
     }
     // speed_bench's and peer_bench's glibc settings: per-frame buffers stay in the process
-    mallopt(M_TRIM_THRESHOLD, 1 << 30);
-    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    bench_heap::keep_freed_memory();
     const int rounds = std::max(1, std::atoi(argv[1])), frames = std::max(1, std::atoi(argv[2]));
     int status = 0;
     for (int k = 3; k < argc; ++k) {
